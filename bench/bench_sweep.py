@@ -1,8 +1,21 @@
 """Throughput of ``tramdyn sweep``: a 16-case study of the single-module vehicle on 2 workers
 against the same 16 cases run one after another in one process.
 
-Both sides start cold in a fresh process (imports, numba cache loading; for the sweep also the
-LocalCluster start), because that is what a user waits for. Run:
+Every measurement starts a fresh Python process (what a user waits for: imports, numba, for the
+sweep also the LocalCluster), in three states of the numba cache:
+
+* ``cold``: ``NUMBA_CACHE_DIR`` an empty temporary folder, so the engine is compiled (once in
+  the sequential process; for the sweep once in the client while the workers start, or, with
+  ``warm=False``, by both workers at once);
+* ``cached``: a temporary cache folder filled beforehand by another process, so every process
+  loads the compiled kernels;
+* ``loaded``: inside the same processes, a second pass with everything loaded (the sweep on a
+  running cluster whose workers have each run a case).
+
+The ratio sweep / sequential is the figure of issue 9 (target: at most 0.6). Every process runs
+a copy of ``src/tramdyn`` taken at the start (``PYTHONPATH``), so that edits to the tree during
+the run (numba checks source timestamps) cannot turn a filled cache cold halfway. Results go to
+bench/results/sweep.json. Run:
 
     /work/.venv/bin/python bench/bench_sweep.py [--duration 8] [--workers 2]
 """
@@ -11,11 +24,17 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
+import platform
+import shutil
 import subprocess
 import sys
 import tempfile
 import textwrap
+import time
 from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
 
 STUDY = """
 name: bench-16
@@ -28,81 +47,213 @@ seeds: [1, 2]
 metrics: [frictional_energy, edcs_off_delay, edcs_on_delay, edcs_switch_count]
 """
 
+# the cases one after another as a user's loop would: run, metrics, NetCDF file
 SEQUENTIAL = """
 import json, sys, time
+from pathlib import Path
 start = time.perf_counter()
 from tramdyn.sweep.run import run_case
 from tramdyn.sweep.study import load_study
 study = load_study(sys.argv[1])
-cases = study.expand()
-statuses = [run_case(study.base, c.set_args(), study.metrics)["status"] for c in cases]
-cold = time.perf_counter() - start
-start = time.perf_counter()  # again, everything loaded and compiled
-statuses += [run_case(study.base, c.set_args(), study.metrics)["status"] for c in cases]
-print(json.dumps({"seconds": cold, "warm_seconds": time.perf_counter() - start,
-                  "statuses": statuses}))
+out = Path(sys.argv[2])
+out.mkdir()
+
+statuses, case_seconds = [], []
+
+def one_pass(tag):
+    for case in study.expand():
+        result = run_case(study.base, case.set_args(), study.metrics)
+        (out / f"{case.case_id}-{tag}.nc").write_bytes(result["netcdf_bytes"])
+        statuses.append(result["status"])
+        case_seconds.append(result["wall_time_s"])
+
+one_pass("first")
+first = time.perf_counter() - start
+start = time.perf_counter()
+one_pass("loaded")
+print(json.dumps({"seconds": first, "loaded_seconds": time.perf_counter() - start,
+                  "statuses": statuses, "case_seconds": case_seconds}))
 """
 
-PARALLEL = """
+SWEEP = """
 import json, sys, time
 start = time.perf_counter()
 from tramdyn.sweep.run import read_results, run_study
 from tramdyn.sweep.study import load_study
-summary = run_study(load_study(sys.argv[1]), sys.argv[2], workers=int(sys.argv[3]),
-                    progress=False)
-statuses = [r["status"] for r in read_results(sys.argv[2])]
-cold = time.perf_counter() - start
-# warm: a cluster whose workers have run one case each before the clock starts
-from distributed import Client, LocalCluster
-from tramdyn.sweep.run import run_case
 study = load_study(sys.argv[1])
-with LocalCluster(n_workers=int(sys.argv[3]), threads_per_worker=1, processes=True,
-                  dashboard_address=None, silence_logs=40) as cluster, Client(cluster) as client:
-    case = study.expand()[0]
-    for address in client.scheduler_info()["workers"]:
-        client.submit(run_case, study.base, case.set_args(), study.metrics, workers=[address],
-                      pure=False).result()
-    start = time.perf_counter()
-    warm = run_study(study, sys.argv[2] + "-warm", client=client, progress=False)
-    warm_seconds = time.perf_counter() - start
-print(json.dumps({"seconds": cold, "warm_seconds": warm_seconds, "statuses": statuses,
-                  "computed": summary.computed, "warm_computed": warm.computed}))
+workers, warm = int(sys.argv[3]), {"auto": None, "1": True, "0": False}[sys.argv[4]]
+summary = run_study(study, sys.argv[2], workers=workers, progress=False, warm=warm)
+first = time.perf_counter() - start
+rows = read_results(sys.argv[2])
+result = {"seconds": first, "statuses": [r["status"] for r in rows],
+          "case_seconds": [r["wall_time_s"] for r in rows], "computed": summary.computed}
+if sys.argv[5] == "1":  # loaded: a running cluster whose workers have each run a case
+    from distributed import Client
+    from tramdyn.sweep.run import local_cluster, run_case
+    with local_cluster(workers, 1) as cluster, Client(cluster) as client:
+        case = study.expand()[0]
+        for address in client.scheduler_info()["workers"]:
+            client.submit(run_case, study.base, case.set_args(), study.metrics,
+                          workers=[address], pure=False).result()
+        start = time.perf_counter()
+        again = run_study(study, sys.argv[2] + "-loaded", client=client, progress=False)
+        result["loaded_seconds"] = time.perf_counter() - start
+        result["loaded_computed"] = again.computed
+        result["loaded_case_seconds"] = [
+            r["wall_time_s"] for r in read_results(sys.argv[2] + "-loaded")
+        ]
+print(json.dumps(result))
+"""
+
+PRIME = """
+import sys
+from tramdyn.sweep.run import warm_up
+from tramdyn.sweep.study import load_study
+print(warm_up(load_study(sys.argv[1])))
 """
 
 
-def _run(code: str, *args: str) -> dict:
+def machine() -> str:
+    name = platform.processor() or platform.machine()
+    cpuinfo = Path("/proc/cpuinfo")
+    if cpuinfo.exists():
+        for line in cpuinfo.read_text().splitlines():
+            if line.startswith("model name"):
+                name = line.split(":", 1)[1].strip()
+                break
+    return f"{name}, {os.cpu_count()} cores, {platform.system()}"
+
+
+def _load() -> list[float]:
+    path = Path("/proc/loadavg")
+    return [float(v) for v in path.read_text().split()[:3]] if path.exists() else []
+
+
+def _env(cache: Path, source: Path) -> dict:
+    return dict(os.environ, NUMBA_CACHE_DIR=str(cache), PYTHONPATH=str(source))
+
+
+def _run(code: str, cache: Path, source: Path, *args: str) -> dict:
+    env = _env(cache, source)
+    load = _load()
+    start = time.perf_counter()
     output = subprocess.run(
         [sys.executable, "-c", textwrap.dedent(code), *args],
-        check=True, capture_output=True, text=True,
+        check=True, capture_output=True, text=True, env=env,
     ).stdout
-    return json.loads(output.strip().splitlines()[-1])
+    result = json.loads(output.strip().splitlines()[-1])
+    result["process_seconds"] = time.perf_counter() - start
+    result["load_before"] = load
+    return result
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=8.0, help="simulated time per case [s]")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--json", type=Path, default=ROOT / "bench" / "results" / "sweep.json")
     args = parser.parse_args()
-    loadavg = Path("/proc/loadavg")
-    load_before = loadavg.read_text().split()[:3] if loadavg.exists() else []
-    with tempfile.TemporaryDirectory() as folder:
-        study = Path(folder) / "study.yaml"
+    workers = str(args.workers)
+    runs: dict[str, dict] = {}
+    with tempfile.TemporaryDirectory(prefix="bench-sweep-") as folder:
+        base = Path(folder)
+        source = base / "src"
+        shutil.copytree(ROOT / "src" / "tramdyn", source / "tramdyn",
+                        ignore=shutil.ignore_patterns("__pycache__"))
+        study = base / "study.yaml"
         study.write_text(STUDY.format(duration=args.duration), encoding="utf-8")
-        sequential = _run(SEQUENTIAL, str(study))
-        parallel = _run(PARALLEL, str(study), str(Path(folder) / "out"), str(args.workers))
-    assert len(sequential["statuses"]) == 32 and set(sequential["statuses"]) == {"ok"}
-    assert parallel["computed"] == 16 and set(parallel["statuses"]) == {"ok"}
-    assert parallel["warm_computed"] == 16
-    print(f"16 cases of module-a, edcs preset, {args.duration:g} s simulated each:")
-    for label, key in (("cold (fresh processes, cluster start)", "seconds"),
-                       ("warm (loaded and compiled)", "warm_seconds")):
-        ratio = parallel[key] / sequential[key]
-        print(
-            f"  {label}: one after another {sequential[key]:.1f} s, sweep on "
-            f"{args.workers} workers {parallel[key]:.1f} s, ratio {ratio:.2f} (target <= 0.6)"
+
+        def cache(name: str) -> Path:
+            path = base / f"numba-{name}"
+            path.mkdir()
+            return path
+
+        def sequential(cache_folder: Path, out: str) -> dict:
+            return _run(SEQUENTIAL, cache_folder, source, str(study), str(base / out))
+
+        def sweep(cache_folder: Path, out: str, warm: str, loaded: bool = False) -> dict:
+            return _run(SWEEP, cache_folder, source, str(study), str(base / out), workers, warm,
+                        "1" if loaded else "0")
+
+        # cold: each measurement with its own empty cache folder; the sweep as run_study
+        # decides (cache cold: warm-up in the client) and with the warm-up switched off
+        runs["sequential_cold"] = sequential(cache("seq"), "s1")
+        runs["sweep_cold"] = sweep(cache("sweep"), "o1", "auto")
+        runs["sweep_cold_no_warm_up"] = sweep(cache("sweep-nw"), "o2", "0")
+        # cached: one folder, filled first by a separate process; the sweep as run_study decides
+        # (no warm-up) and with a forced client warm-up
+        shared = cache("shared")
+        subprocess.run(
+            [sys.executable, "-c", textwrap.dedent(PRIME), str(study)], check=True,
+            capture_output=True, env=_env(shared, source),
         )
-    if load_before:
-        print(f"  load average (1, 5, 15 min) before: {' '.join(load_before)} (shared cores)")
+        runs["sequential_cached"] = sequential(shared, "s2")
+        runs["sweep_cached"] = sweep(shared, "o3", "auto", loaded=True)
+        runs["sweep_cached_warm_up"] = sweep(shared, "o4", "1")
+    for name, run in runs.items():
+        assert set(run["statuses"]) == {"ok"}, (name, run["statuses"])
+        assert len(run["statuses"]) == (32 if name.startswith("sequential") else 16), name
+
+    def ratio(sweep: float, sequential: float) -> float:
+        return sweep / sequential
+
+    figures = {
+        "cold": {
+            "sequential_s": runs["sequential_cold"]["seconds"],
+            "sweep_s": runs["sweep_cold"]["seconds"],
+            "sweep_no_warm_up_s": runs["sweep_cold_no_warm_up"]["seconds"],
+        },
+        "cached": {
+            "sequential_s": runs["sequential_cached"]["seconds"],
+            "sweep_s": runs["sweep_cached"]["seconds"],
+            "sweep_forced_warm_up_s": runs["sweep_cached_warm_up"]["seconds"],
+        },
+        "loaded": {
+            "sequential_s": runs["sequential_cached"]["loaded_seconds"],
+            "sweep_s": runs["sweep_cached"]["loaded_seconds"],
+        },
+    }
+    for values in figures.values():
+        values["ratio"] = ratio(values["sweep_s"], values["sequential_s"])
+        for other in ("no_warm_up", "forced_warm_up"):
+            if f"sweep_{other}_s" in values:
+                values[f"ratio_{other}"] = ratio(values[f"sweep_{other}_s"],
+                                                 values["sequential_s"])
+    # the work inside the cases (on the workers, or the 16 cases of the first pass) and what
+    # each side spends outside it: imports, numba, cluster start and stop, table and files
+    # (the first cold case holds the compilation: no such figure for cold)
+    figures["cached"]["sequential_case_work_s"] = sum(
+        runs["sequential_cached"]["case_seconds"][:16])
+    figures["loaded"]["sequential_case_work_s"] = sum(
+        runs["sequential_cached"]["case_seconds"][16:])
+    figures["cached"]["sweep_case_work_s"] = sum(runs["sweep_cached"]["case_seconds"])
+    figures["loaded"]["sweep_case_work_s"] = sum(runs["sweep_cached"]["loaded_case_seconds"])
+    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
+                            capture_output=True, text=True).stdout.strip()
+    report = {
+        "date": time.strftime("%Y-%m-%d %H:%M"),
+        "commit": commit or None,
+        "machine": machine(),
+        "python": platform.python_version(),
+        "study": {"cases": 16, "vehicle": "module-a", "base": "edcs",
+                  "simulated_s_per_case": args.duration, "workers": args.workers},
+        "target_ratio": 0.6,
+        "figures": figures,
+        "runs": runs,
+    }
+    args.json.parent.mkdir(parents=True, exist_ok=True)
+    args.json.write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
+    print(f"16 cases of module-a, edcs preset, {args.duration:g} s simulated each, "
+          f"{args.workers} workers; {machine()}")
+    for state, values in figures.items():
+        line = (f"  {state:7s}: one after another {values['sequential_s']:.1f} s, sweep "
+                f"{values['sweep_s']:.1f} s, ratio {values['ratio']:.2f}")
+        for other, label in (("no_warm_up", "without"), ("forced_warm_up", "with")):
+            if f"sweep_{other}_s" in values:
+                line += (f" ({label} the client warm-up {values[f'sweep_{other}_s']:.1f} s, "
+                         f"{values[f'ratio_{other}']:.2f})")
+        print(line)
+    print(f"  target <= 0.6; written {args.json}")
 
 
 if __name__ == "__main__":

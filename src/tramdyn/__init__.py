@@ -29,9 +29,20 @@ def _numba_cache_dir() -> Path:
     return base / f"{__version__}-{digest.hexdigest()[:16]}"
 
 
-# Only where the user has not chosen a cache folder and numba has not read its configuration yet.
-if "NUMBA_CACHE_DIR" not in os.environ and "numba" not in sys.modules:
+# Only where the user has not chosen a cache folder. numba reads its configuration once, at its
+# own import; if that has happened already (``import numba`` before ``import tramdyn``), its
+# config is set directly: cache locations are looked up when a cached function is declared,
+# i.e. when tramdyn's modules are imported, after this. Without it a script importing numba
+# first used the caches next to the sources and could run a stale callee (seen in a benchmark).
+if "NUMBA_CACHE_DIR" not in os.environ:
     try:
-        os.environ["NUMBA_CACHE_DIR"] = str(_numba_cache_dir())
+        _cache_dir = str(_numba_cache_dir())
     except OSError:  # an unreadable source tree or home: numba's default (next to the sources)
-        pass
+        _cache_dir = None
+    if _cache_dir is not None:
+        if "numba" in sys.modules:
+            from numba.core import config as _numba_config
+
+            _numba_config.CACHE_DIR = _cache_dir
+        else:
+            os.environ["NUMBA_CACHE_DIR"] = _cache_dir

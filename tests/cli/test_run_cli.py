@@ -179,8 +179,8 @@ def test_sigterm_keeps_a_complete_partial_result(tmp_path):
     out = tmp_path / "killed.nc"
     process = subprocess.Popen(
         [sys.executable, "-c", "import sys; from tramdyn.cli import main; sys.exit(main())",
-         "run", "curve", "--set", "vehicle.name=module-a", "--set", "duration=120",
-         "--out", str(out), "--no-progress"],
+         "run", "curve", "--set", "vehicle.name=module-a", "--set", "duration=3600",
+         "--set", "solver.output_rate=20", "--out", str(out), "--no-progress"],
         stderr=subprocess.PIPE, text=True,
     )
     time.sleep(12.0)  # past start-up (imports, tables, compile or cache load)
@@ -190,5 +190,5 @@ def test_sigterm_keeps_a_complete_partial_result(tmp_path):
     assert "interrupted" in err and "Traceback" not in err
     with xr.open_dataset(out, engine="h5netcdf") as data:
         assert data.attrs["status"].startswith("failed: interrupted")
-        assert 0.0 < float(data["time"][-1]) < 120.0
+        assert 0.0 < float(data["time"][-1]) < 3600.0
     assert [p.name for p in tmp_path.iterdir()] == ["killed.nc"]

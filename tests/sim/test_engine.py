@@ -77,16 +77,22 @@ def test_left_and_right_curves_mirror_each_other():
 
 
 @pytest.mark.slow
-def test_halving_the_step_changes_curve_results_by_under_one_percent():
+@pytest.mark.parametrize("method", ["rk4", "ros2"])
+def test_halving_the_step_changes_curve_results_by_under_one_percent(method):
+    """Frictional energy within 1 % for both methods; the peak lateral force of the solid
+    axle's curve-entry flange impact only for RK4: the L-stable ros2 damps the impact's
+    kHz content at its 0.5 ms step and underestimates that peak (by 13 % against RK4 at
+    1/6 ms, 2.4 % at 0.25 ms; docs/performance.md), so there it is checked to converge."""
     results = []
     for factor in (1.0, 0.5):
-        sim = simulation("curve", "drive.mode=solid")
-        dt = sim.solver.time_step or 1 / 3000
+        sim = simulation("curve", "drive.mode=solid", f"solver.method={method}")
+        dt = sim.time_step
         # recorded at every step of the coarse run, so both runs sample the same instants
         # (at 200 Hz the peak of the curve-entry transient would be a sampling lottery)
         sim = simulation(
             "curve",
             "drive.mode=solid",
+            f"solver.method={method}",
             f"solver.time_step={dt * factor}",
             f"solver.output_rate={1 / dt}",
         )
@@ -98,7 +104,11 @@ def test_halving_the_step_changes_curve_results_by_under_one_percent():
         )
     (energy, peak), (energy_fine, peak_fine) = results
     assert energy == pytest.approx(energy_fine, rel=0.01)
-    assert peak == pytest.approx(peak_fine, rel=0.01)
+    if method == "rk4":
+        assert peak == pytest.approx(peak_fine, rel=0.01)
+    else:
+        assert peak_fine > peak  # the finer step follows more of the impact
+        assert peak == pytest.approx(peak_fine, rel=0.2)
 
 
 @pytest.mark.slow

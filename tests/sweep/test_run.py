@@ -31,13 +31,15 @@ class Interrupt(Exception):
 
 
 @pytest.fixture(scope="module")
-def client():
-    from distributed import Client, LocalCluster
+def client(tmp_path_factory):
+    from distributed import Client
 
-    with LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-        silence_logs=40,
-    ) as cluster, Client(cluster) as dask_client:
+    from tramdyn.sweep.run import local_cluster, warm_up
+
+    # compiled (or loaded) here first, so that the two workers load it rather than both
+    # compiling it at once
+    warm_up(_write_study(tmp_path_factory.mktemp("warm")))
+    with local_cluster(2, 1) as cluster, Client(cluster) as dask_client:
         yield dask_client
 
 
@@ -106,7 +108,7 @@ def test_study_table_files_failure_and_resume(tmp_path, client):
     with xr.open_dataset(out / by_point[(50, "tare")]["netcdf"]) as data:
         config = json.loads(data.attrs["config"])
     assert config["track"]["curve"]["radius"] == 50
-    assert config["vehicle"] == {"name": "module-a", "load": "tare"}
+    assert (config["vehicle"]["name"], config["vehicle"]["load"]) == ("module-a", "tare")
 
     # done: nothing runs; failed cases only with retry_failed
     again = run_study(study, out, client=client, progress=False)

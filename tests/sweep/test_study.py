@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import pytest
 
 from tramdyn.errors import InputError
@@ -90,6 +92,12 @@ def test_case_overrides_round_trip_through_set_arguments(tmp_path):
         ("base: curve\ngrid: {speed: []}\n", "study grid.speed"),
         ("base: curve\ncases: [5]\n", "study cases"),
         ("base: curve\nseeds: [1.5]\n", "study seeds"),
+        ("base: curve\nlinked: {op: [5]}\n", "study linked.op"),
+        ("base: curve\nlinked: {op: []}\n", "study linked.op"),
+        ("base: curve\nlinked: {op: [{}]}\n", "study linked.op"),
+        ("base: curve\ngrid: {speed: [1]}\nlinked: {op: [{speed: 2}]}\n", "study linked.op"),
+        ("base: curve\nlinked: {a: [{track.curve: null}], b: [{track.curve.radius: 50}]}\n",
+         "study linked.b"),
         ("base: curve\nmetrics: [no_such_metric]\n", "study metric"),
         ("- just a list\n", "study file"),
     ],
@@ -108,3 +116,159 @@ def test_missing_study_file(tmp_path):
 def test_presets_load():
     for name in study_preset_names():
         assert load_study(name).expand()
+
+
+LINKED = """
+base: curve
+set: {vehicle.name: module-a}
+grid:
+  vehicle.load: [tare, full]
+linked:
+  operating_point:
+    - {track.curve.radius: 25, speed: 3.5}
+    - {track.curve.radius: 100, speed: 7.1, duration: 9}
+cases:
+  - {speed: 5.0}
+"""
+
+
+def test_linked_axes_are_crossed_with_the_grid_and_keep_their_keys_together(tmp_path):
+    study = _study(tmp_path, LINKED)
+    cases = study.expand()
+    assert len(cases) == 2 * 2 + 1
+    points = sorted(
+        (c.overrides.get("vehicle.load") or "", c.overrides.get("track.curve.radius") or 0,
+         c.overrides["speed"], c.overrides.get("duration"))
+        for c in cases
+    )
+    assert points == sorted([
+        ("tare", 25, 3.5, None), ("full", 25, 3.5, None),
+        ("tare", 100, 7.1, 9), ("full", 100, 7.1, 9),
+        ("", 0, 5.0, None),
+    ])
+    assert "linked" in study.definition()
+    # a study without linked axes keeps the definition (and fingerprint) it had before
+    assert "linked" not in _study(tmp_path, CONTRACT).definition()
+    reordered = _study(tmp_path, LINKED.replace(
+        "    - {track.curve.radius: 25, speed: 3.5}\n", "").replace(
+        "duration: 9}\n", "duration: 9}\n    - {track.curve.radius: 25, speed: 3.5}\n"))
+    assert {c.case_id for c in reordered.expand()} == {c.case_id for c in cases}
+
+
+# ---- the section 4.3 presets -------------------------------------------------------------
+
+BRAKING_DECELERATION = 0.9  # [m/s^2] Barbera et al. 2014, section 4.3.1
+RADII = (25, 50, 100, 200)  # [m] "from 25 to 200 m"
+LATERAL_ACCELERATIONS = (0.5, 0.8)  # [m/s^2]
+
+
+def _vehicle(name, load):
+    from tramdyn.scenarios.build import vehicle_tree
+    from tramdyn.vehicle.model import build_vehicle
+
+    return build_vehicle(vehicle_tree(name), load, "irw")
+
+
+def _torque_for_deceleration(name, load):
+    """Driver torque per wheel [N m] for 0.9 m/s^2: F = m a on every (motored) wheel."""
+    vehicle = _vehicle(name, load)
+    wheels = 2 * vehicle.n_axles  # a hub motor on every wheel
+    return vehicle.total_mass * BRAKING_DECELERATION * vehicle.nominal_radius / wheels
+
+
+def _scenarios(preset):
+    from tramdyn.scenarios.schema import load_scenario
+
+    study = load_study(preset)
+    return study, [(c, load_scenario(study.base, c.set_args())) for c in study.expand()]
+
+
+def _torque_kind(scenario):
+    from tramdyn.drive.torque_program import torque_program_from_spec
+
+    torque = torque_program_from_spec(scenario.drive.driver_torque)(3.0)
+    expected = _torque_for_deceleration(scenario.vehicle.name, scenario.vehicle.load)
+    if torque == 0.0:
+        return "coasting"
+    assert abs(abs(torque) - expected) < 0.1, (torque, expected)  # [N m]
+    return "traction" if torque > 0 else "braking"
+
+
+@pytest.mark.parametrize(("preset", "mode"), [
+    ("sensitivity-entrance", "escs"), ("sensitivity-exit", "irw"),
+])
+def test_sensitivity_preset_is_the_papers_grid(preset, mode):
+    """Radius 25-200 m x lateral acceleration 0.5/0.8 m/s^2 x tare/full x irregularity
+    none/ERRI high x coasting/traction/braking at 0.9 m/s^2, every combination once."""
+    _, runs = _scenarios(preset)
+    curve = [(c, s) for c, s in runs if s.track.curve is not None]
+    found = []
+    for _, scenario in curve:
+        radius = scenario.track.curve.radius
+        acceleration = scenario.speed**2 / radius
+        nearest = min(LATERAL_ACCELERATIONS, key=lambda a: abs(a - acceleration))
+        assert acceleration == pytest.approx(nearest, rel=2e-3)
+        assert scenario.drive.mode == mode
+        assert not scenario.variable_speed  # the speed (and so the acceleration) is held
+        found.append((radius, nearest, scenario.vehicle.load, scenario.track.irregularity.level,
+                      _torque_kind(scenario)))
+    expected = itertools.product(
+        RADII, LATERAL_ACCELERATIONS, ("tare", "full"), ("none", "high"),
+        ("coasting", "traction", "braking"),
+    )
+    assert sorted(found) == sorted(expected)  # each combination exactly once
+
+
+def _axle_span(scenario):
+    vehicle = _vehicle(scenario.vehicle.name, scenario.vehicle.load)
+    axles = vehicle.body_x0[vehicle.axle_body]
+    return float(axles.max() - axles.min())
+
+
+def test_entrance_cases_last_until_the_last_bogie_has_held_the_threshold():
+    from tramdyn.sweep.metrics import HOLD_TIME
+
+    _, runs = _scenarios("sensitivity-entrance")
+    for _, scenario in runs:
+        if scenario.track.curve is None:
+            continue
+        # the last axle reaches the curve, then the torque difference must hold 0.5 s; 1 s spare
+        entry = (scenario.track.approach + _axle_span(scenario)) / scenario.speed
+        assert scenario.duration >= entry + HOLD_TIME + 1.0
+
+
+def test_exit_cases_end_with_whole_averaging_windows_after_the_curve():
+    from tramdyn.sweep.metrics import AVERAGE_WINDOW
+
+    _, runs = _scenarios("sensitivity-exit")
+    for _, scenario in runs:
+        curve = scenario.track.curve
+        exit_time = (scenario.track.approach + _axle_span(scenario) + curve.length) / (
+            scenario.speed
+        )
+        assert scenario.duration >= exit_time + 2.0 * AVERAGE_WINDOW
+
+
+def test_entrance_tangent_cases_bound_the_threshold_from_below():
+    _, runs = _scenarios("sensitivity-entrance")
+    curve_speeds = sorted({s.speed for _, s in runs if s.track.curve is not None})
+    tangent = [s for _, s in runs if s.track.curve is None]
+    found = sorted(
+        (s.speed, s.track.irregularity.seed, s.vehicle.load, _torque_kind(s)) for s in tangent
+    )
+    expected = itertools.product(
+        (curve_speeds[0], curve_speeds[-1]), (1, 2), ("tare", "full"),
+        ("coasting", "traction", "braking"),
+    )
+    assert found == sorted(expected)
+    for scenario in tangent:
+        assert scenario.track.irregularity.level == "high"
+        assert scenario.drive.mode == "escs"
+
+
+def test_the_module_vehicle_needs_the_same_wheel_torques_as_the_tram():
+    """The presets' torques hold for `vehicle.name: module-a` too (one bogie's share of mass)."""
+    for load in ("tare", "full"):
+        assert _torque_for_deceleration("module-a", load) == pytest.approx(
+            _torque_for_deceleration("tram35", load), abs=0.1
+        )

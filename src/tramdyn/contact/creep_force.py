@@ -25,8 +25,6 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from numba import njit
-
 from tramdyn.contact.creepage import reference_speed
 from tramdyn.contact.fastsim import (
     FASTSIM_DEFAULT_ELEMENTS,
@@ -35,6 +33,7 @@ from tramdyn.contact.fastsim import (
 )
 from tramdyn.contact.kalker import check_poisson, kalker_coefficients
 from tramdyn.errors import InputError
+from tramdyn.kernel import kernel
 
 #: Law code: Kalker linear theory with Shen-Hedrick-Elkins saturation.
 CREEP_LAW_SHE = 0
@@ -44,7 +43,7 @@ CREEP_LAW_FASTSIM = 1
 CREEP_LAW_NAMES = {"she": CREEP_LAW_SHE, "fastsim": CREEP_LAW_FASTSIM}
 
 
-@njit(cache=True)
+@kernel
 def kalker_linear_forces(
     a: float,
     b: float,
@@ -69,7 +68,7 @@ def kalker_linear_forces(
     return fx, fy, mz
 
 
-@njit(cache=True)
+@kernel
 def she_reduction(linear_force: float, mu_normal_force: float) -> float:
     """epsilon = F'/F of Shen-Hedrick-Elkins for the linear resultant F [N] and mu N [N]."""
     if linear_force <= 0.0:
@@ -82,7 +81,7 @@ def she_reduction(linear_force: float, mu_normal_force: float) -> float:
     return 1.0 - beta / 3.0 + beta * beta / 27.0  # (beta - beta^2/3 + beta^3/27) / beta
 
 
-@njit(cache=True)
+@kernel
 def she_creep_forces(
     normal_force: float,
     a: float,
@@ -115,7 +114,7 @@ def she_creep_forces(
     return eps * fx, eps * fy, eps * mz, eps * power_linear * reference_speed(V)
 
 
-@njit(cache=True)
+@kernel
 def patch_creep_forces(
     law: int,
     normal_force: float,

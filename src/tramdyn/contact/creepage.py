@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from tramdyn.kernel import kernel
 
 #: Side sign of a left wheel (s = +1).
 SIDE_LEFT = 1
@@ -36,14 +36,14 @@ SIDE_RIGHT = -1
 MIN_REFERENCE_SPEED = 0.01
 
 
-@njit(cache=True)
+@kernel
 def reference_speed(forward_speed: float) -> float:
     """V_ref = max(|V|, MIN_REFERENCE_SPEED) [m/s]."""
     speed = abs(forward_speed)
     return speed if speed > MIN_REFERENCE_SPEED else MIN_REFERENCE_SPEED
 
 
-@njit(cache=True)
+@kernel
 def contact_frame(contact_angle: float, side: int) -> tuple[float, float, float, float]:
     """(y'_y, y'_z, n_y, n_z): track-frame y and z components of y'^ and n^ (x components 0)."""
     s = 1.0 if side >= 0 else -1.0
@@ -52,7 +52,7 @@ def contact_frame(contact_angle: float, side: int) -> tuple[float, float, float,
     return cos_g, s * sin_g, -s * sin_g, cos_g
 
 
-@njit(cache=True)
+@kernel
 def contact_point_velocity(
     forward_speed: float,
     lateral_velocity: float,
@@ -114,7 +114,7 @@ def contact_point_velocity(
     return v_x, v_y, v_z, omega_x, omega_y, omega_z
 
 
-@njit(cache=True)
+@kernel
 def normal_spin(
     omega_x: float, omega_y: float, omega_z: float, contact_angle: float, side: int
 ) -> float:
@@ -123,7 +123,7 @@ def normal_spin(
     return omega_y * n_y + omega_z * n_z
 
 
-@njit(cache=True)
+@kernel
 def creepages(
     v_slip_x: float,
     v_slip_y: float,
@@ -148,7 +148,7 @@ def creepages(
     return v_slip_x / speed, (v_slip_y * lat_y + v_slip_z * lat_z) / speed, omega_n / speed
 
 
-@njit(cache=True)
+@kernel
 def patch_creepages(
     forward_speed: float,
     lateral_velocity: float,

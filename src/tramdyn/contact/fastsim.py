@@ -42,9 +42,8 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from tramdyn.contact.creepage import reference_speed
+from tramdyn.kernel import kernel
 
 #: Default number of strips across the patch.
 FASTSIM_DEFAULT_STRIPS = 21
@@ -52,7 +51,7 @@ FASTSIM_DEFAULT_STRIPS = 21
 FASTSIM_DEFAULT_ELEMENTS = 21
 
 
-@njit(cache=True)
+@kernel
 def fastsim_flexibilities(
     a: float, b: float, shear_modulus: float, c11: float, c22: float, c23: float
 ) -> tuple[float, float, float]:
@@ -63,7 +62,7 @@ def fastsim_flexibilities(
     return l1, l2, l3
 
 
-@njit(cache=True)
+@kernel
 def fastsim_linear_spin_ratios(a: float, b: float, c22: float, c23: float, c33: float):
     """Simplified-theory coupling coefficients divided by Kalker's, at small creepage.
 
@@ -76,7 +75,7 @@ def fastsim_linear_spin_ratios(a: float, b: float, c22: float, c23: float, c33: 
     return c32_fastsim / c23, c33_fastsim / c33
 
 
-@njit(cache=True)
+@kernel
 def _step(px, py, x_prev, x, y, xi, eta, phi, l1, l2, l3, l_fallback):
     """Adhesion increment of one step from x_prev to x < x_prev along a strip at y.
 
@@ -95,7 +94,7 @@ def _step(px, py, x_prev, x, y, xi, eta, phi, l1, l2, l3, l_fallback):
     return px - dx_t, py - dy_t, l_local
 
 
-@njit(cache=True)
+@kernel
 def fastsim_creep_forces(
     normal_force: float,
     a: float,

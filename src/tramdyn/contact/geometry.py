@@ -59,6 +59,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from tramdyn.errors import ComputationError, InputError
+from tramdyn.kernel import kernel
 from tramdyn.profiles.base import Profile, ProfileSamples
 from tramdyn.profiles.zones import default_tread_start_y
 
@@ -107,7 +108,7 @@ COARSE = 6
 # ----------------------------------------------------------------------------------------------
 # numba kernels
 # ----------------------------------------------------------------------------------------------
-@numba.njit(cache=True)
+@kernel
 def _rail_height(rail_y, rail_z, y):
     """Rail surface height below lateral position y (linear interpolation; -inf outside)."""
     n = rail_y.size
@@ -127,7 +128,7 @@ def _rail_height(rail_y, rail_z, y):
     return rail_z[lo] + t * (rail_z[hi] - rail_z[lo])
 
 
-@numba.njit(cache=True)
+@kernel
 def _lower_bound(values, x):
     """First index i with values[i] >= x (values non-decreasing)."""
     lo, hi = 0, values.size
@@ -391,12 +392,14 @@ def _build_table(
     return values, height
 
 
-@numba.njit(cache=True)
+@kernel
 def lookup(u0, du, tilt0, dtilt, values, height, u, tilt, out):
     """Bilinear interpolation of one wheel's table at (u, tilt); returns h0.
 
-    ``out`` (N_SLOTS x N_QUANTITIES) receives the interpolated candidates. Outside the grid
-    the nearest edge is used (callers check the range: see ``WheelTable.u_range``).
+    ``values`` (nu, ntilt, N_SLOTS, N_QUANTITIES) and ``height`` (nu, ntilt) as
+    :meth:`WheelTable.arrays` gives them. ``out`` (N_SLOTS x N_QUANTITIES) receives the
+    interpolated candidates. Outside the grid the nearest edge is used (callers check the
+    range: see ``WheelTable.u_range``).
     """
     nu = height.shape[0]
     nt = height.shape[1]
@@ -424,13 +427,13 @@ def lookup(u0, du, tilt0, dtilt, values, height, u, tilt, out):
     w10 = fx * (1 - fy)
     w01 = (1 - fx) * fy
     w11 = fx * fy
-    for slot in range(values.shape[0]):
-        for q in range(values.shape[1]):
+    for slot in range(values.shape[2]):
+        for q in range(values.shape[3]):
             out[slot, q] = (
-                w00 * values[slot, q, i, k]
-                + w10 * values[slot, q, i + 1, k]
-                + w01 * values[slot, q, i, k1]
-                + w11 * values[slot, q, i + 1, k1]
+                w00 * values[i, k, slot, q]
+                + w10 * values[i + 1, k, slot, q]
+                + w01 * values[i, k1, slot, q]
+                + w11 * values[i + 1, k1, slot, q]
             )
     return (
         w00 * height[i, k] + w10 * height[i + 1, k] + w01 * height[i, k1] + w11 * height[i + 1, k1]
@@ -542,15 +545,25 @@ class WheelTable:
         return float(self.u_grid[0]), float(self.u_grid[-1])
 
     def arrays(self) -> tuple[float, float, float, float, np.ndarray, np.ndarray]:
-        """Plain arguments of :func:`lookup` (u0, du, tilt0, dtilt, values, height)."""
+        """Plain arguments of :func:`lookup` (u0, du, tilt0, dtilt, node values, height).
+
+        The node values are ``values`` reordered to (nu, ntilt, N_SLOTS, N_QUANTITIES): the
+        27 numbers of one grid node are then contiguous, so a lookup reads 4 short runs of
+        memory instead of 108 scattered ones (the two tables of a wheelset are about 1 MB,
+        more than a core's L2 cache; the lookup's share of the right-hand side fell from 12 %).
+        """
         du = float(self.u_grid[1] - self.u_grid[0])
         dtilt = float(self.tilt_grid[1] - self.tilt_grid[0]) if self.tilt_grid.size > 1 else 1.0
+        node_values = self.__dict__.get("_node_values")
+        if node_values is None:
+            node_values = np.ascontiguousarray(self.values.transpose(2, 3, 0, 1))
+            object.__setattr__(self, "_node_values", node_values)
         return (
             float(self.u_grid[0]),
             du,
             float(self.tilt_grid[0]),
             dtilt,
-            self.values,
+            node_values,
             self.height,
         )
 

@@ -38,10 +38,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from scipy.special import ellipe, ellipkm1
 
 from tramdyn.errors import InputError
+from tramdyn.kernel import kernel
 
 #: Smallest tabulated curvature ratio min(A, B) / max(A, B); smaller ratios are clamped to it.
 HERTZ_RATIO_MIN = 1.0e-4
@@ -122,7 +122,7 @@ _LOG_Q_MIN = math.log(HERTZ_RATIO_MIN)
 _LOG_Q_STEP = -_LOG_Q_MIN / (HERTZ_TABLE_SIZE - 1)
 
 
-@njit(cache=True)
+@kernel
 def hertz_shape_factors(
     curvature_x: float, curvature_y: float
 ) -> tuple[float, float, float, float]:
@@ -164,7 +164,7 @@ def hertz_shape_factors(
     return rho, minor, major, math.exp(log_l)
 
 
-@njit(cache=True)
+@kernel
 def hertz_from_load(
     curvature_x: float, curvature_y: float, normal_force: float, e_star: float
 ) -> tuple[float, float, float]:
@@ -183,7 +183,7 @@ def hertz_from_load(
     return a_factor * s, b_factor * s, delta_factor * s * s / rho
 
 
-@njit(cache=True)
+@kernel
 def hertz_from_penetration(
     curvature_x: float, curvature_y: float, penetration: float, e_star: float
 ) -> tuple[float, float, float]:
@@ -198,14 +198,14 @@ def hertz_from_penetration(
     return e_star * s * s * s / rho, a_factor * s, b_factor * s
 
 
-@njit(cache=True)
+@kernel
 def hertz_stiffness_coefficient(curvature_x: float, curvature_y: float, e_star: float) -> float:
     """C_H [N/m^1.5] of N = C_H delta^1.5: C_H = E* sqrt(rho) / delta_factor^1.5."""
     rho, _, _, delta_factor = hertz_shape_factors(curvature_x, curvature_y)
     return e_star * math.sqrt(rho) / delta_factor**1.5
 
 
-@njit(cache=True)
+@kernel
 def hertz_max_pressure(normal_force: float, a: float, b: float) -> float:
     """Peak Hertz pressure p0 = 3 N / (2 pi a b) [Pa] (0 for an empty patch)."""
     if normal_force <= 0.0 or a <= 0.0 or b <= 0.0:

@@ -44,9 +44,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from tramdyn.errors import InputError
+from tramdyn.kernel import kernel
 
 # Kalker's Table E.3, index [case, row, coefficient, nu]:
 #   case 0: a <= b, g = a/b;  case 1: a >= b, g = b/a;  row k: g = 0.1 (k + 1);
@@ -97,7 +97,7 @@ KALKER_G_POWER.setflags(write=False)
 _G_POWER = np.array(KALKER_G_POWER)
 
 
-@njit(cache=True)
+@kernel
 def _nu_parabola(c0: float, c25: float, c50: float, nu: float) -> float:
     """CONTACT's interpolation in nu: a parabola in 1/C through nu = 0, 0.25, 0.5."""
     inv = (
@@ -108,7 +108,7 @@ def _nu_parabola(c0: float, c25: float, c50: float, nu: float) -> float:
     return 1.0 / inv
 
 
-@njit(cache=True)
+@kernel
 def _scaled_weight(ratio: float, power: float) -> float:
     """ratio^power for the powers 0, 1, 1.5 used here (no pow call), general otherwise."""
     if power == 0.0:
@@ -120,7 +120,7 @@ def _scaled_weight(ratio: float, power: float) -> float:
     return ratio**power
 
 
-@njit(cache=True)
+@kernel
 def _table_row(g: float) -> tuple[int, float, float, float]:
     """Row k (g_k = 0.1 (k + 1) <= g), weight t of row k + 1, ratios g_k / g and g_(k+1) / g."""
     u = g * 10.0 - 1.0
@@ -132,7 +132,7 @@ def _table_row(g: float) -> tuple[int, float, float, float]:
     return row, u - row, 0.1 * (row + 1) / g, 0.1 * (row + 2) / g
 
 
-@njit(cache=True)
+@kernel
 def _table_coefficient(
     case: int, row: int, t: float, ratio0: float, ratio1: float, coefficient: int, nu: float
 ) -> float:
@@ -146,14 +146,14 @@ def _table_coefficient(
     return _nu_parabola(c0, c25, c50, nu)
 
 
-@njit(cache=True)
+@kernel
 def _table_value(case: int, g: float, coefficient: int, nu: float) -> float:
     """Interpolated table value of one coefficient at g (0.1 <= g <= 1)."""
     row, t, ratio0, ratio1 = _table_row(g)
     return _table_coefficient(case, row, t, ratio0, ratio1, coefficient, nu)
 
 
-@njit(cache=True)
+@kernel
 def kalker_asymptotes(case: int, g: float, nu: float) -> tuple[float, float, float, float]:
     """Slender-ellipse asymptotes (C11, C22, C23, C33) for g -> 0 (unblended).
 
@@ -175,13 +175,13 @@ def kalker_asymptotes(case: int, g: float, nu: float) -> tuple[float, float, flo
     return c11, c22, c23, math.nan
 
 
-@njit(cache=True)
+@kernel
 def _blended(case: int, g: float, coefficient: int, nu: float, asym_g: float, asym_01: float):
     ratio = _table_value(case, KALKER_G_ASYMPTOTE, coefficient, nu) / asym_01
     return asym_g * (1.0 + (ratio - 1.0) * g / KALKER_G_ASYMPTOTE)
 
 
-@njit(cache=True)
+@kernel
 def kalker_coefficients(a: float, b: float, nu: float) -> tuple[float, float, float, float]:
     """Kalker's coefficients (C11, C22, C23, C33) [-] for semi-axes a (rolling x), b (lateral).
 

@@ -14,7 +14,6 @@ smallest clearance always counts in full.
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
 from tramdyn.contact.geometry import (
@@ -27,6 +26,7 @@ from tramdyn.contact.geometry import (
     Q_WHEEL_CURVATURE_Y,
 )
 from tramdyn.contact.hertz import hertz_from_penetration
+from tramdyn.kernel import kernel
 
 # Fields of a patch row (output of :func:`normal_contact`)
 P_PENETRATION = 0  #: [m]
@@ -37,7 +37,7 @@ P_CONTACT_ANGLE = 4  #: [rad]
 N_PATCH_FIELDS = 5
 
 
-@numba.njit(cache=True)
+@kernel
 def normal_contact(candidates, h0, h, e_star, patches):
     """Normal problem of one wheel; fills ``patches`` (N_SLOTS x N_PATCH_FIELDS).
 
@@ -77,7 +77,7 @@ def normal_contact(candidates, h0, h, e_star, patches):
     return loaded
 
 
-@numba.njit(cache=True)
+@kernel
 def vertical_force(patches, side_sign):
     """Vertical and lateral (track frame) components of the normal forces of one wheel.
 

@@ -13,7 +13,6 @@ forces times their lever arms plus the spin moments), and per patch a row of ``p
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
 from tramdyn.contact.creep_force import patch_creep_forces
@@ -32,6 +31,7 @@ from tramdyn.contact.normal import (
     P_SEMI_AXIS_B,
     normal_contact,
 )
+from tramdyn.kernel import kernel
 
 # Fields of a row of ``patch_out``
 W_NORMAL_FORCE = 0  #: [N]
@@ -50,7 +50,7 @@ W_FORCE_Z = 12  #: track-frame vertical force of this patch [N]
 N_WHEEL_FIELDS = 13
 
 
-@numba.njit(cache=True)
+@kernel
 def wheel_forces(
     candidates,
     h0,
@@ -162,7 +162,7 @@ def wheel_forces(
     return power_total
 
 
-@numba.njit(cache=True)
+@kernel
 def wheel_contact(
     u0,
     du,

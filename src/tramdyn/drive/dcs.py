@@ -21,10 +21,10 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
 from tramdyn.drive.pmsm import pmsm_current_derivatives, pmsm_torque
+from tramdyn.kernel import kernel
 
 # ----------------------------------------------------------------------------------------------
 # drive-state layout: [wheel 0: i_d, i_q, z_d, z_q | wheel 1: ... | axle 0: I, x_f | axle 1 ...]
@@ -127,7 +127,7 @@ P_DECOUPLING = 12  #: 1: feed-forward of back-EMF and cross-coupling, 0: plain P
 N_DRIVE_PARAMS = 13
 
 
-@numba.njit(cache=True)
+@kernel
 def current_reference(torque_reference, params):
     """i_q,ref [A]: the torque reference saturated at the torque limit, over n psi_m,
     saturated at the current limit (i_d,ref is 0)."""
@@ -138,7 +138,7 @@ def current_reference(torque_reference, params):
     return min(max(i_q, -i_max), i_max)
 
 
-@numba.njit(cache=True)
+@kernel
 def dcs_voltages(i_d, i_q, z_d, z_q, i_d_ref, i_q_ref, electrical_speed, params):
     """Current controllers of one motor.
 
@@ -169,7 +169,7 @@ def dcs_voltages(i_d, i_q, z_d, z_q, i_d_ref, i_q_ref, electrical_speed, params)
     return s_d * base_voltage, s_q * base_voltage, dz_d, dz_q
 
 
-@numba.njit(cache=True)
+@kernel
 def drive_derivatives(
     t, wheel_speed, torque_reference, drive_state, d_drive_state, torque_motor_out, params
 ):
@@ -205,7 +205,7 @@ def drive_derivatives(
         torque_motor_out[w] = pmsm_torque(i_q, pole_pairs, magnet_flux)
 
 
-@numba.njit(cache=True)
+@kernel
 def drive_voltages(wheel_speed, torque_reference, drive_state, voltage_out, params):
     """Applied (v_d, v_q) [V] of every motor into voltage_out[nw, 2] (for recording)."""
     pole_pairs = params[P_POLE_PAIRS]

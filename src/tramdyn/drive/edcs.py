@@ -29,10 +29,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 
 from tramdyn.errors import InputError
+from tramdyn.kernel import kernel
 
 # modes
 MODE_ON = 0
@@ -122,7 +122,7 @@ def edcs_parameter_array(
     return out
 
 
-@numba.njit(cache=True)
+@kernel
 def _record(t, bogie, kind, event_time, event_bogie, event_kind, event_count):
     k = event_count[0]
     if k < event_time.size:
@@ -132,7 +132,7 @@ def _record(t, bogie, kind, event_time, event_bogie, event_kind, event_count):
     event_count[0] = k + 1
 
 
-@numba.njit(cache=True)
+@kernel
 def _ramp(t, row, rate, target, tolerance):
     """Authority on the ramp from the last event towards ``target`` (0 or 1); the target is
     reached at the update nearest to the end of the ramp (time stamps, half-step tolerance)."""
@@ -145,7 +145,7 @@ def _ramp(t, row, rate, target, tolerance):
     return start - rate * elapsed
 
 
-@numba.njit(cache=True)
+@kernel
 def edcs_update(
     t, dt, torque_reference, wheel_speed, trailing_wheels, params, state, ring,
     event_time, event_bogie, event_kind, event_count, axle_bogie, axle_authority,

@@ -24,7 +24,6 @@ switch-on starts from the proportional part alone, not from an integral wound up
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
 from tramdyn.drive.dcs import (
@@ -34,6 +33,7 @@ from tramdyn.drive.dcs import (
     WHEEL_STATES,
     drive_derivatives,
 )
+from tramdyn.kernel import kernel
 
 E_KP = 0  #: [N m s/rad]
 E_KI = 1  #: [N m/rad]
@@ -44,7 +44,7 @@ E_TORQUE_LIMIT = 5  #: saturation of each reference [N m]
 N_ESCS_PARAMS = 6
 
 
-@numba.njit(cache=True)
+@kernel
 def escs_axle(speed_left, speed_right, driver_torque, authority, integral, filtered, params):
     """One axle: (T_ref,left, T_ref,right, dI/dt, dx_f/dt, dT).
 
@@ -63,7 +63,7 @@ def escs_axle(speed_left, speed_right, driver_torque, authority, integral, filte
     return left, right, d_integral, derivative, delta
 
 
-@numba.njit(cache=True)
+@kernel
 def escs_references(
     t, wheel_speed, driver_torque, authority, axle_wheels, drive_state, d_drive_state,
     torque_reference_out, escs_params,
@@ -92,7 +92,7 @@ def escs_references(
         d_drive_state[o + ESCS_FILTER] = d_filtered
 
 
-@numba.njit(cache=True)
+@kernel
 def drive_system_derivatives(
     t, wheel_speed, driver_torque, authority, axle_wheels, drive_state, d_drive_state,
     torque_reference_out, torque_motor_out, drive_params, escs_params,

@@ -14,10 +14,10 @@ T_m acts on the wheel, the reaction on the bogie frame. SI units throughout.
 
 from __future__ import annotations
 
-import numba
+from tramdyn.kernel import kernel
 
 
-@numba.njit(cache=True)
+@kernel
 def pmsm_current_derivatives(
     v_d, v_q, i_d, i_q, electrical_speed, resistance, inductance, magnet_flux
 ):
@@ -29,7 +29,7 @@ def pmsm_current_derivatives(
     return di_d, di_q
 
 
-@numba.njit(cache=True)
+@kernel
 def pmsm_torque(i_q, pole_pairs, magnet_flux):
     """Electromagnetic torque [N m] on the wheel: n psi_m i_q."""
     return pole_pairs * magnet_flux * i_q

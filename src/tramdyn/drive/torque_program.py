@@ -23,10 +23,10 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-import numba
 import numpy as np
 
 from tramdyn.errors import InputError
+from tramdyn.kernel import kernel
 
 KIND_COASTING = 0
 KIND_CONSTANT = 1
@@ -46,7 +46,7 @@ A_WINDOWS = 5
 WINDOW_SIZE = 3
 
 
-@numba.njit(cache=True)
+@kernel
 def driver_torque(t, s, program):
     """Driver torque per wheel [N m] at time t [s] and vehicle position s [m]."""
     kind = int(program[A_KIND])

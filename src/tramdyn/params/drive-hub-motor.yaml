@@ -162,8 +162,8 @@ escs:
     value: 5.0e-4
     unit: "s"
     source: >-
-      assumption: first-order filter of the derivative, 0.5 ms, above the 1/3 ms RK4 step of
-      the engine
+      assumption: first-order filter of the derivative, 0.5 ms, not below the engine's step
+      (1/3 ms rk4, 0.5 ms ros2)
   tracking_time:
     value: 0.01
     unit: "s"

@@ -12,11 +12,27 @@ from tramdyn.track.layout import Curve, Tangent, TrackLayout, Transition
 RUN_IN = 5.0
 
 
-def vehicle_tree(name: str) -> dict:
-    """The parameter tree of a vehicle name or YAML file."""
-    from tramdyn.vehicle.parameters import load_vehicle
+def vehicle_tree(name: str, layout: str | None = None) -> dict:
+    """The parameter tree of a vehicle name or YAML file.
 
-    return load_vehicle(name).model_dump()
+    ``layout`` (modules front to rear, e.g. ``"ABA"``) replaces the set's own; the modified set
+    is checked again, so a layout with modules B on a set without ``carbody_b`` data is refused
+    naming ``vehicle.layout``.
+    """
+    from tramdyn.vehicle.parameters import load_vehicle, vehicle_from_mapping
+
+    parameters = load_vehicle(name)
+    if layout is not None and "".join(parameters.layout) != layout:
+        data = parameters.model_dump(mode="python", exclude_none=True)
+        data["layout"] = layout
+        try:
+            parameters = vehicle_from_mapping(data)
+        except InputError as exc:
+            raise InputError(
+                "vehicle.layout", layout,
+                f"a layout {name} has the data for ({exc.field}: {exc.allowed})",
+            ) from None
+    return parameters.model_dump()
 
 
 def build_simulation(scenario: Scenario) -> Simulation:
@@ -41,7 +57,7 @@ def build_simulation(scenario: Scenario) -> Simulation:
             except InputError as exc:  # name the scenario key the user wrote
                 field = exc.field if exc.field.startswith("drive.") else f"drive.{exc.field}"
                 raise InputError(field, exc.value, exc.allowed) from None
-    tree = vehicle_tree(scenario.vehicle.name)
+    tree = vehicle_tree(scenario.vehicle.name, scenario.vehicle.layout)
     if scenario.contact.friction is not None:
         tree["contact"]["friction"] = {"value": scenario.contact.friction}
     vehicle = build_vehicle(tree, scenario.vehicle.load, "solid" if mode == "solid" else "irw")
@@ -99,7 +115,9 @@ def build_simulation(scenario: Scenario) -> Simulation:
             parameters=drive_parameters,
         ),
         solver=SolverSpec(
+            method=scenario.solver.method,
             time_step=scenario.solver.time_step,
+            jacobian_interval=scenario.solver.jacobian_interval,
             output_rate=scenario.solver.output_rate,
             yq_limit=scenario.solver.yq_limit,
             yq_distance=scenario.solver.yq_distance,

@@ -13,7 +13,14 @@ from pathlib import Path
 from typing import Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from tramdyn.errors import InputError
 
@@ -24,9 +31,34 @@ class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", validate_assignment=True)
 
 
+#: what ``vehicle.layout`` allows (the rule is the vehicle parameters' own layout check)
+LAYOUT_ALLOWED = (
+    "modules A and B as text, front to rear (e.g. A, ABA, ABABABA), starting and ending with A "
+    "and never two B side by side; null: the parameter set's own layout"
+)
+
+
 class VehicleChoice(_Model):
     name: str = Field("tram35", description="parameter set: tram35, module-a or a YAML file")
     load: Literal["tare", "full"] = "full"
+    layout: str | None = Field(
+        None,
+        description="modules replacing the parameter set's (A: carbody on a bogie, B: carbody "
+        "hung between two A), e.g. ABA; null: the set's own",
+    )
+
+    @field_validator("layout", mode="before")
+    @classmethod
+    def _layout(cls, layout: Any) -> str | None:
+        if layout is None:
+            return None
+        from tramdyn.vehicle.parameters import VehicleParameters
+
+        try:  # the same rule as the ``layout`` of a parameter file
+            modules = VehicleParameters._layout(layout)
+        except ValueError:  # PydanticCustomError is a ValueError
+            raise ValueError(LAYOUT_ALLOWED) from None
+        return "".join(modules)
 
 
 class CurveSpec(_Model):
@@ -80,7 +112,14 @@ class DriveSpecModel(_Model):
 
 
 class SolverModel(_Model):
+    method: Literal["ros2", "ros34pw2", "rk4"] = Field(
+        "ros2",
+        description="ros2, ros34pw2: linearly implicit Rosenbrock-W (order 2, 3); rk4: explicit",
+    )
     time_step: float | None = Field(None, ge=1e-6, le=5e-3, description="[s], null: automatic")
+    jacobian_interval: float = Field(
+        0.05, gt=0.0, le=1.0, description="[s] longest time between Jacobian updates (ros2)"
+    )
     output_rate: float = Field(200.0, ge=1.0, le=20000.0, description="[Hz]")
     yq_limit: float = Field(1.5, ge=0.1, le=10.0, description="derailment quotient limit")
     yq_distance: float = Field(2.0, gt=0.0, le=1000.0, description="[m] run above the limit")

@@ -1,13 +1,37 @@
-"""Time stepping: classical fixed-step Runge–Kutta (RK4) in numba, with recording.
+"""Time stepping in numba: a linearly implicit Rosenbrock-W method (default) or classical RK4.
 
-Why RK4 with a fixed step: the stiff parts of this model (wheel–rail contact stiffness, about
-2 kHz on an axle; creep damping of the wheel spin and of the axle's lateral and yaw motion, time
-constants of a few tenths of a millisecond at tram speeds) set a stability limit of roughly
-0.5–1 ms for RK4, and the accuracy needed for frictional energy and flange-force peaks asks for
-a step of the same order; an explicit method then costs four right-hand sides per step and
-nothing else (no Jacobian, no linear solve). The step is chosen from the speed (creep damping
-grows as 1/V) and checked by the convergence tests (halving the step). An IMEX scheme for the
-creep terms is the way to go faster (the performance issue).
+Why a Rosenbrock-W method. The Jacobian spectrum of the coupled model (``bench/stiffness.py``)
+has its fast part on the axles and their drives only: the creep damping of each axle's lateral,
+yaw and longitudinal motion and of the wheel spins (real eigenvalues down to about −4500 1/s at
+36 km/h, growing as 1/V), the Hertz contact stiffness under the axle (about 2 kHz rad/s,
+lightly damped) and the motors' current loops (−1000 to −3000 1/s). Everything else (bogie
+frames, carbodies, articulations) is slower than 200 rad/s. Explicit RK4 is stable only to
+about 0.6 ms there, so it must take 1/3 ms steps for a frictional energy within 0.1 %.
+
+ROS2 (Verwer, Spee, Blom and Hundsdorfer, SIAM J. Sci. Comput. 20, 1999) treats the stiff part
+linearly implicitly with a matrix W that only needs to *approximate* the Jacobian: the method is
+of second order for any W (a W-method). We take W block-diagonal, one dense block per axle over
+that axle's coordinates, velocities, wheel spins and drive states (about 24 × 24), computed by
+forward differences, perturbing the same local coordinate of every axle in one right-hand-side
+evaluation (axles are coupled to each other only through slower bodies). The blocks are
+inverted once per update (LU with partial pivoting, written out here because numba's LAPACK
+wrappers allocate on every call) and reused until ``jacobian_interval`` has passed, an axle's
+electric-shaft authority has moved by more than ``AUTHORITY_CHANGE``, or a wheel's torque
+reference has come off or gone onto its limit. A W-method stays of its order with a stale W;
+only its stability depends on W being close to the Jacobian:
+
+- a reference on its limit has no gain, so blocks taken there miss the stiff electric-shaft
+  loop that acts as soon as it comes off; kept for 50 ms, they let that loop grow (tram35,
+  `edcs`, full load: B4 derailed at 7.7 s). Renewing on the change fixes it. Blocks taken with
+  the limits lifted (a valid W too) also fixed it but cost accuracy where a reference stays on
+  its limit for seconds (B4 at tare: −6 % frictional energy at 0.5 ms);
+- renewing when a wheel's number of contact patches changes (tried: about 500 more updates in
+  `edcs`) changed the frictional energy by 0.01 %, so it is not done. The rest of
+the state (frames, carbodies, vehicle position and speed, frictional energies) is integrated
+explicitly by the same formulas (Heun's method for those components).
+
+One ROS2 step costs two right-hand sides and two block solves. RK4 is kept as ``method="rk4"``:
+it is the tight reference of the accuracy checks and the convergence tests.
 
 The loop runs in chunks so that Python can show progress between them; inside a chunk nothing
 allocates.
@@ -17,15 +41,292 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
 from tramdyn.drive.edcs import S_AUTHORITY, edcs_update
-from tramdyn.sim.rhs import N_DIAG, rhs
+from tramdyn.kernel import kernel
+from tramdyn.sim.rhs import D_TORQUE_REFERENCE, N_DIAG, rhs
+
+METHOD_RK4 = 0
+METHOD_ROSENBROCK = 1
+#: solver.method names of the Rosenbrock-W methods (tableaus in :func:`rosenbrock_tableau`)
+ROSENBROCK_METHODS = ("ros2", "ros34pw2")
+METHODS = ("ros2", "ros34pw2", "rk4")
+#: relative forward-difference step of the Jacobian, with a floor for states near zero
+JACOBIAN_RELATIVE_STEP = 1e-7
+JACOBIAN_STEP_FLOOR = 1e-2
+#: a change of an axle's shaft authority beyond this since the last update renews the blocks
+#: (the ESCS gain scales with it; the smooth EDCS mode ramps it over many steps)
+AUTHORITY_CHANGE = 0.25
 
 
-@numba.njit(cache=True)
+def rosenbrock_tableau(name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
+    """(a, C, m, stage time fractions, γ) of a Rosenbrock-W method in transformed variables.
+
+    With u_i the transformed stages (Hairer & Wanner, Solving ODEs II, section IV.7) and
+    W ≈ ∂f/∂y, one step is
+
+        (I − γ h W) u_i = γ h f(t + α_i h, y + Σ_j a_ij u_j) + Σ_j C_ij u_j,   y ← y + Σ_j m_j u_j
+
+    so each stage costs one right-hand side and one solve with the same factorised matrix.
+
+    - ``ros2``: Verwer, Spee, Blom and Hundsdorfer (SIAM J. Sci. Comput. 20, 1999), 2 stages,
+      order 2 for any W. Its γ solves γ² − 2γ + 1/2 = 0 (L-stable); we take the root
+      1 − 1/√2, whose error constant is about 25 times smaller than that of 1 + 1/√2 (chosen in
+      the paper for positivity, which we do not need) and which barely damps oscillations at
+      ω h < 0.5.
+    - ``ros34pw2``: Rang and Angermann (BIT 45, 2005), 4 stages, order 3 for any W,
+      stiffly accurate, L-stable; the published α, Γ and b converted here to (a, C, m).
+
+    The term γ_i h² ∂f/∂t of non-autonomous problems is left out: t enters the right-hand
+    side only through piecewise-constant driver-torque programs.
+    """
+    if name == "ros2":
+        gamma = 1.0 - 1.0 / math.sqrt(2.0)
+        a = np.array([[0.0, 0.0], [1.0 / gamma, 0.0]])
+        c = np.array([[0.0, 0.0], [-2.0, 0.0]])
+        m = np.array([1.5 / gamma, 0.5 / gamma])
+        return a, c, m, np.array([0.0, 1.0]), gamma
+    if name == "ros34pw2":
+        gamma = 0.435866521508459
+        alpha = np.zeros((4, 4))
+        alpha[1, 0] = 0.871733043016918
+        alpha[2, 0] = 0.844570600153694
+        alpha[2, 1] = -0.112990642364842
+        alpha[3, 2] = 1.0
+        big_gamma = np.diag(np.full(4, gamma))
+        big_gamma[1, 0] = -0.871733043016918
+        big_gamma[2, 0] = -0.903380570130441
+        big_gamma[2, 1] = 0.0541806723880953
+        big_gamma[3, 0] = 0.242123807060953
+        big_gamma[3, 1] = -1.22325058390451
+        big_gamma[3, 2] = 0.545260255335102
+        b = np.array([0.242123807060953, -1.22325058390451, 1.54526025533510, 0.435866521508459])
+        inverse = np.linalg.inv(big_gamma)
+        a = alpha @ inverse
+        c = np.tril(np.eye(4) - gamma * inverse, -1)
+        m = b @ inverse
+        return a, c, m, alpha.sum(axis=1), gamma
+    raise ValueError(f"unknown Rosenbrock method {name!r}")
+
+
+# counters of the run (int64 array)
+C_RHS = 0  #: right-hand-side evaluations
+C_JACOBIANS = 1  #: Jacobian block updates
+C_FACTOR_FAILURES = 2  #: singular blocks (the step falls back to explicit for that block)
+N_COUNTERS = 3
+
+
+@kernel
+def lu_factor(matrix, n, pivots):
+    """LU factorisation with partial pivoting of ``matrix[:n, :n]`` in place.
+
+    Returns False for a singular matrix (a zero pivot).
+    """
+    for k in range(n):
+        best = k
+        largest = abs(matrix[k, k])
+        for i in range(k + 1, n):
+            if abs(matrix[i, k]) > largest:
+                largest = abs(matrix[i, k])
+                best = i
+        pivots[k] = best
+        if largest == 0.0:
+            return False
+        if best != k:
+            for j in range(n):
+                swap = matrix[k, j]
+                matrix[k, j] = matrix[best, j]
+                matrix[best, j] = swap
+        inverse = 1.0 / matrix[k, k]
+        for i in range(k + 1, n):
+            factor = matrix[i, k] * inverse
+            matrix[i, k] = factor
+            if factor != 0.0:
+                for j in range(k + 1, n):
+                    matrix[i, j] -= factor * matrix[k, j]
+    return True
+
+
+@kernel
+def lu_solve(lu, n, pivots, x):
+    """Solve (LU) x = b in place (``x`` holds b on entry), with the pivots of :func:`lu_factor`."""
+    for k in range(n):
+        p = pivots[k]
+        if p != k:
+            swap = x[k]
+            x[k] = x[p]
+            x[p] = swap
+    for i in range(n):
+        total = x[i]
+        for j in range(i):
+            total -= lu[i, j] * x[j]
+        x[i] = total
+    for i in range(n - 1, -1, -1):
+        total = x[i]
+        for j in range(i + 1, n):
+            total -= lu[i, j] * x[j]
+        x[i] = total / lu[i, i]
+
+
+@kernel
+def update_blocks(t, state, f0, gamma_dt, args, blocks, counters):
+    """Forward-difference Jacobian blocks at (t, state), with f0 = f(t, state), and the
+    inverse of I − γ dt J of every block (``gamma_dt`` = γ dt)."""
+    block_index, block_size, matrices, pivots, ok, perturbed, f_perturbed, steps, scratch = (
+        blocks[0], blocks[1], blocks[2], blocks[3], blocks[4], blocks[5], blocks[6], blocks[7],
+        blocks[8],
+    )
+    n_blocks, width = block_index.shape
+    diagnostics = scratch
+    for k in range(width):
+        for i in range(state.size):
+            perturbed[i] = state[i]
+        any_column = False
+        for b in range(n_blocks):
+            if k < block_size[b]:
+                index = block_index[b, k]
+                step = JACOBIAN_RELATIVE_STEP * max(abs(state[index]), JACOBIAN_STEP_FLOOR)
+                # the step actually taken in floating point
+                perturbed[index] = state[index] + step
+                steps[b] = perturbed[index] - state[index]
+                any_column = True
+        if not any_column:
+            continue
+        rhs(t, perturbed, f_perturbed, *args, diagnostics)
+        counters[C_RHS] += 1
+        for b in range(n_blocks):
+            if k < block_size[b]:
+                inverse_step = 1.0 / steps[b]
+                for i in range(block_size[b]):
+                    row = block_index[b, i]
+                    derivative = (f_perturbed[row] - f0[row]) * inverse_step
+                    matrices[b, i, k] = (1.0 if i == k else 0.0) - gamma_dt * derivative
+    # the column of the vehicle speed: the creepages of every wheel depend on it stiffly, and a
+    # W without it loses an order where the speed changes (traction, braking: the wheel spins
+    # lag the speed by O(dt), -1.8 % in the acceleration at 0.5 ms without it)
+    speed_index = blocks[12][0]
+    coupling = blocks[11]
+    for i in range(state.size):
+        perturbed[i] = state[i]
+    step = JACOBIAN_RELATIVE_STEP * max(abs(state[speed_index]), JACOBIAN_STEP_FLOOR)
+    perturbed[speed_index] = state[speed_index] + step
+    step = perturbed[speed_index] - state[speed_index]
+    rhs(t, perturbed, f_perturbed, *args, diagnostics)
+    counters[C_RHS] += 1
+    for b in range(n_blocks):
+        for i in range(block_size[b]):
+            row = block_index[b, i]
+            coupling[b, i] = gamma_dt * (f_perturbed[row] - f0[row]) / step
+    # the explicit inverse of every block: a solve is then one dense matrix-vector product,
+    # summed column by column so that the inner loop has no dependency chain and vectorises
+    # (row-wise dot products and forward/back substitution are bound by the latency of their
+    # running sums: about 3 µs per step on module-a, as much as a right-hand side)
+    inverses = blocks[10]
+    local = blocks[9]
+    for b in range(n_blocks):
+        n = block_size[b]
+        ok[b] = lu_factor(matrices[b], n, pivots[b])
+        if not ok[b]:
+            counters[C_FACTOR_FAILURES] += 1
+            continue
+        for j in range(n):
+            for i in range(n):
+                local[i] = 1.0 if i == j else 0.0
+            lu_solve(matrices[b], n, pivots[b], local)
+            for i in range(n):
+                inverses[b, j, i] = local[i]  # stored transposed: column j is contiguous
+    counters[C_JACOBIANS] += 1
+
+
+@kernel
+def solve_blocks(blocks, vector):
+    """vector ← (I − γ dt W)⁻¹ vector.
+
+    W has the axle blocks and, in their rows, the column of the vehicle speed; every other
+    row of W is zero, so those components (the speed's among them) stay as they are and the
+    speed's enters the block rows through the coupling column.
+    """
+    block_index, block_size, ok, result, inverses, coupling = (
+        blocks[0], blocks[1], blocks[4], blocks[9], blocks[10], blocks[11],
+    )
+    speed = vector[blocks[12][0]]
+    for b in range(block_index.shape[0]):
+        if not ok[b]:
+            continue
+        n = block_size[b]
+        for i in range(n):
+            result[i] = 0.0
+        for j in range(n):
+            x = vector[block_index[b, j]] + coupling[b, j] * speed
+            for i in range(n):
+                result[i] += inverses[b, j, i] * x
+        for i in range(n):
+            vector[block_index[b, i]] = result[i]
+
+
+@kernel
+def _start_of_step(
+    t, state, dt, k1, args, diagnostics, counters, edcs_on, edcs, wheel_speed, torque_reference,
+    bogie_authority, safety,
+):
+    """f(t, state) into k1, the derailment check and the EDCS logic of one step.
+
+    Returns (status, authority_changed).
+    """
+    status = rhs(t, state, k1, *args, diagnostics)
+    counters[C_RHS] += 1
+    if status != 0:
+        return status, False
+    yq_limit, yq_distance, above, speed_index = safety
+    travelled = abs(state[speed_index]) * dt
+    for w in range(diagnostics.shape[0]):
+        vertical = diagnostics[w, 2]
+        side = -1.0 if w % 2 == 0 else 1.0  # + when the rail pushes towards the centre
+        quotient = side * diagnostics[w, 1] / vertical if vertical > 1.0 else 0.0
+        if quotient > yq_limit:
+            above[w] += travelled
+            if above[w] >= yq_distance:
+                return 3, False
+        else:
+            above[w] = 0.0
+    changed = False
+    if edcs_on:
+        (
+            edcs_params,
+            edcs_state,
+            edcs_ring,
+            event_time,
+            event_bogie,
+            event_kind,
+            event_count,
+            trailing_wheels,
+            axle_bogie_index,
+            axle_authority,
+        ) = edcs
+        before = 0.0
+        for a in range(axle_authority.size):
+            before += axle_authority[a]
+        edcs_update(
+            t, dt, torque_reference, wheel_speed, trailing_wheels, edcs_params,
+            edcs_state, edcs_ring, event_time, event_bogie, event_kind, event_count,
+            axle_bogie_index, axle_authority,
+        )
+        after = 0.0
+        for a in range(axle_authority.size):
+            after += axle_authority[a]
+        for b in range(bogie_authority.size):
+            bogie_authority[b] = edcs_state[b, S_AUTHORITY]
+        if after != before:  # the authority moved: the step starts from the new one
+            rhs(t, state, k1, *args, diagnostics)
+            counters[C_RHS] += 1
+            changed = True
+    return 0, changed
+
+
+@kernel
 def run_chunk(
+    method,
     t,
     state,
     dt,
@@ -50,8 +351,13 @@ def run_chunk(
     torque_reference,
     bogie_authority,
     safety,
+    blocks,
+    jacobian,
+    tableau,
+    counters,
 ):
-    """Advance ``n_steps`` RK4 steps from (t, state) in place; record every ``record_every``.
+    """Advance ``n_steps`` steps of ``method`` from (t, state) in place; record every
+    ``record_every``.
 
     Returns (t, step_counter, record_index, status). Recording happens before a step whose
     global index is a multiple of ``record_every``, so record 0 is the initial state.
@@ -64,53 +370,26 @@ def run_chunk(
     ``safety`` = (Y/Q limit, distance [m], per-wheel distance run above it, index of the speed
     in the state): a wheel whose derailment quotient stays above the limit over that distance
     stops the run (status 3).
+
+    Rosenbrock methods only: ``blocks`` are the Jacobian blocks (:func:`allocate_blocks`),
+    ``jacobian`` = (steps between updates, steps since the last update (array of one), shaft
+    authority per axle and reference-saturated flag per wheel at the last update, torque
+    limit of the references), ``tableau`` = (a, C, m, stage time fractions, γ,
+    stage storage (stages × states)) of :func:`rosenbrock_tableau`.
     """
     n = state.size
     status = 0
-    (
-        edcs_params,
-        edcs_state,
-        edcs_ring,
-        event_time,
-        event_bogie,
-        event_kind,
-        event_count,
-        trailing_wheels,
-        axle_bogie_index,
-        axle_authority,
-    ) = edcs
+    refresh_every, since_update, authority_at_update, saturated_at_update, torque_limit = jacobian
+    axle_authority = edcs[9]
+    stage_a, stage_c, stage_m, stage_time, gamma, stages = tableau
+    n_stages = stage_m.size
     for _ in range(n_steps):
-        status = rhs(t, state, k1, *args, diagnostics)
+        status, authority_changed = _start_of_step(
+            t, state, dt, k1, args, diagnostics, counters, edcs_on, edcs, wheel_speed,
+            torque_reference, bogie_authority, safety,
+        )
         if status != 0:
             return t, step_counter, record_index, status
-        yq_limit, yq_distance, above, speed_index = safety
-        travelled = abs(state[speed_index]) * dt
-        for w in range(diagnostics.shape[0]):
-            vertical = diagnostics[w, 2]
-            side = -1.0 if w % 2 == 0 else 1.0  # + when the rail pushes towards the centre
-            quotient = side * diagnostics[w, 1] / vertical if vertical > 1.0 else 0.0
-            if quotient > yq_limit:
-                above[w] += travelled
-                if above[w] >= yq_distance:
-                    return t, step_counter, record_index, 3
-            else:
-                above[w] = 0.0
-        if edcs_on:
-            before = 0.0
-            for a in range(axle_authority.size):
-                before += axle_authority[a]
-            edcs_update(
-                t, dt, torque_reference, wheel_speed, trailing_wheels, edcs_params,
-                edcs_state, edcs_ring, event_time, event_bogie, event_kind, event_count,
-                axle_bogie_index, axle_authority,
-            )
-            after = 0.0
-            for a in range(axle_authority.size):
-                after += axle_authority[a]
-            for b in range(bogie_authority.size):
-                bogie_authority[b] = edcs_state[b, S_AUTHORITY]
-            if after != before:  # the authority moved: the step starts from the new one
-                rhs(t, state, k1, *args, diagnostics)
         if step_counter % record_every == 0 and record_index < record_time.size:
             record_time[record_index] = t
             for k in range(n):
@@ -121,20 +400,68 @@ def run_chunk(
             for b in range(bogie_authority.size):
                 record_authority[record_index, b] = bogie_authority[b]
             record_index += 1
-        for k in range(n):
-            stage[k] = state[k] + 0.5 * dt * k1[k]
-        rhs(t + 0.5 * dt, stage, k2, *args, diagnostics)
-        for k in range(n):
-            stage[k] = state[k] + 0.5 * dt * k2[k]
-        rhs(t + 0.5 * dt, stage, k3, *args, diagnostics)
-        for k in range(n):
-            stage[k] = state[k] + dt * k3[k]
-        rhs(t + dt, stage, k4, *args, diagnostics)
-        finite = True
-        for k in range(n):
-            state[k] += dt / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
-            if not math.isfinite(state[k]):
-                finite = False
+        if method == METHOD_ROSENBROCK:
+            refresh = since_update[0] >= refresh_every
+            if authority_changed:
+                for a in range(axle_authority.size):
+                    if abs(axle_authority[a] - authority_at_update[a]) > AUTHORITY_CHANGE:
+                        refresh = True
+            # a reference coming off (or going onto) its limit switches the electric shaft's
+            # loop gain on (off): renew the blocks at once
+            for w in range(diagnostics.shape[0]):
+                saturated = 1.0 if abs(diagnostics[w, D_TORQUE_REFERENCE]) >= torque_limit else 0.0
+                if saturated != saturated_at_update[w]:
+                    refresh = True
+            if refresh:
+                for a in range(axle_authority.size):
+                    authority_at_update[a] = axle_authority[a]
+                for w in range(diagnostics.shape[0]):
+                    saturated_at_update[w] = (
+                        1.0 if abs(diagnostics[w, D_TORQUE_REFERENCE]) >= torque_limit else 0.0
+                    )
+                update_blocks(t, state, k1, gamma * dt, args, blocks, counters)
+                since_update[0] = 0
+            since_update[0] += 1
+            for i in range(n_stages):
+                f = k1
+                if i > 0:
+                    for k in range(n):
+                        point = state[k]
+                        for j in range(i):
+                            point += stage_a[i, j] * stages[j, k]
+                        stage[k] = point
+                    rhs(t + stage_time[i] * dt, stage, k2, *args, diagnostics)
+                    counters[C_RHS] += 1
+                    f = k2
+                u = stages[i]
+                for k in range(n):
+                    value = gamma * dt * f[k]
+                    for j in range(i):
+                        value += stage_c[i, j] * stages[j, k]
+                    u[k] = value
+                solve_blocks(blocks, u)
+            finite = True
+            for k in range(n):
+                for j in range(n_stages):
+                    state[k] += stage_m[j] * stages[j, k]
+                if not math.isfinite(state[k]):
+                    finite = False
+        else:
+            for k in range(n):
+                stage[k] = state[k] + 0.5 * dt * k1[k]
+            rhs(t + 0.5 * dt, stage, k2, *args, diagnostics)
+            for k in range(n):
+                stage[k] = state[k] + 0.5 * dt * k2[k]
+            rhs(t + 0.5 * dt, stage, k3, *args, diagnostics)
+            for k in range(n):
+                stage[k] = state[k] + dt * k3[k]
+            rhs(t + dt, stage, k4, *args, diagnostics)
+            counters[C_RHS] += 3
+            finite = True
+            for k in range(n):
+                state[k] += dt / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
+                if not math.isfinite(state[k]):
+                    finite = False
         t += dt
         step_counter += 1
         if not finite:
@@ -151,4 +478,38 @@ def allocate(n_state: int, n_wheels: int) -> tuple[np.ndarray, ...]:
         np.zeros(n_state),
         np.zeros(n_state),
         np.zeros((n_wheels, N_DIAG)),
+    )
+
+
+def allocate_blocks(
+    block_index: np.ndarray, n_state: int, n_wheels: int, speed_index: int = 0
+) -> tuple:
+    """Work arrays of the Jacobian blocks.
+
+    ``block_index`` (n_blocks, width): the state indices of each block, padded with −1;
+    ``speed_index``: the vehicle speed's index in the state (its column is kept, see
+    :func:`update_blocks`).
+    """
+    block_index = np.ascontiguousarray(block_index, dtype=np.int64)
+    n_blocks, width = block_index.shape
+    block_size = (block_index >= 0).sum(axis=1).astype(np.int64)
+    if np.any(block_index[:, :1] < 0) and n_blocks:
+        raise ValueError("every Jacobian block needs at least one state")
+    for b in range(n_blocks):  # the padding comes last
+        if np.any(block_index[b, block_size[b]:] >= 0):
+            raise ValueError("Jacobian block indices must be padded with -1 at the end")
+    return (
+        block_index,
+        block_size,
+        np.zeros((n_blocks, width, width)),
+        np.zeros((n_blocks, width), dtype=np.int64),
+        np.zeros(n_blocks, dtype=np.bool_),
+        np.zeros(n_state),
+        np.zeros(n_state),
+        np.zeros(max(n_blocks, 1)),
+        np.zeros((n_wheels, N_DIAG)),
+        np.zeros(max(width, 1)),
+        np.zeros((n_blocks, width, width)),
+        np.zeros((n_blocks, width)),
+        np.array([speed_index], dtype=np.int64),
     )

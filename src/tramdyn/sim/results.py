@@ -149,6 +149,8 @@ def build_dataset(
         "compile_time_s": float(meta["compile_time_s"]),
         "setup_time_s": float(meta["setup_time_s"]),
         "n_steps": int(meta["n_steps"]),
+        "n_rhs": int(meta.get("n_rhs", 0)),
+        "n_jacobians": int(meta.get("n_jacobians", 0)),
         "time_step_s": float(meta["time_step_s"]),
         "integrator": meta["integrator"],
         "output_rate_hz": float(meta["output_rate_hz"]),

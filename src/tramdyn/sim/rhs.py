@@ -25,12 +25,12 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
 from tramdyn.contact.wheel import W_NORMAL_FORCE, wheel_contact
 from tramdyn.drive.escs import drive_system_derivatives
 from tramdyn.drive.torque_program import driver_torque
+from tramdyn.kernel import kernel
 from tramdyn.track.irregularity import interpolate_row, interpolate_row_slope
 from tramdyn.track.layout import track_state
 
@@ -54,7 +54,7 @@ STATUS_NAN = 1
 STATUS_LATERAL = 2  #: wheel beyond the tabulated lateral range (flange climb / derailment)
 
 
-@numba.njit(cache=True)
+@kernel
 def _attachment(b, frame, px, py, pz, q, v, frames, V):
     """World position/velocity (plan view) and vertical position/velocity of a body point.
 
@@ -95,7 +95,7 @@ def _attachment(b, frame, px, py, pz, q, v, frames, V):
     return wx, wy, az, vx, vy, daz, rx, ry
 
 
-@numba.njit(cache=True)
+@kernel
 def _add_force(b, fx_world, fy_world, fz, rx, ry, pz, frames, force, moment):
     """Add a force (plan-view world components, vertical) at lever arm (rx, ry, pz) to body b."""
     ch, sh = frames[b, 7], frames[b, 8]
@@ -109,7 +109,7 @@ def _add_force(b, fx_world, fy_world, fz, rx, ry, pz, frames, force, moment):
     moment[b, 2] += rx * fy - ry * fx
 
 
-@numba.njit(cache=True)
+@kernel
 def rhs(
     t,
     state,

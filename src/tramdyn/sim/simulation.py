@@ -18,9 +18,21 @@ from scipy.optimize import root
 from tramdyn.contact.creep_force import CREEP_LAW_NAMES
 from tramdyn.contact.geometry import ContactGeometry, GridSetup, TrackSetup, WheelsetSetup
 from tramdyn.contact.hertz import combined_modulus
-from tramdyn.drive.dcs import DriveLayout
+from tramdyn.drive.dcs import AXLE_STATES, WHEEL_STATES, DriveLayout
 from tramdyn.errors import ComputationError, InputError
-from tramdyn.sim.integrate import allocate, run_chunk
+from tramdyn.sim.integrate import (
+    C_JACOBIANS,
+    C_RHS,
+    METHOD_RK4,
+    METHOD_ROSENBROCK,
+    METHODS,
+    N_COUNTERS,
+    ROSENBROCK_METHODS,
+    allocate,
+    allocate_blocks,
+    rosenbrock_tableau,
+    run_chunk,
+)
 from tramdyn.sim.rhs import N_DIAG, rhs, work_array
 from tramdyn.track.irregularity import Irregularity
 from tramdyn.track.layout import TrackLayout
@@ -33,11 +45,26 @@ STATUS_TEXT = {
 }
 
 
+#: position of the electric shaft's parameters in the right-hand side's argument tuple
+ARG_ESCS_PARAMS = 27
+
+INTEGRATOR_TEXT = {
+    "ros2": "ros2 (Rosenbrock-W, order 2, fixed step, per-axle Jacobian blocks)",
+    "ros34pw2": "ros34pw2 (Rosenbrock-W, order 3, fixed step, per-axle Jacobian blocks)",
+    "rk4": "rk4 (fixed step)",
+}
+
+
 @dataclass(frozen=True)
 class SolverSpec:
     """Time-step settings."""
 
+    #: "ros2": linearly implicit Rosenbrock-W method with per-axle Jacobian blocks (default);
+    #: "rk4": classical explicit Runge-Kutta (the tight reference of the accuracy checks)
+    method: str = "ros2"
     time_step: float | None = None  #: [s]; None: chosen from the speed (see ``auto_time_step``)
+    #: ros2: longest simulated time between two updates of the Jacobian blocks [s]
+    jacobian_interval: float = 0.05
     output_rate: float = 200.0  #: recorded samples per second [Hz]
     chunk: float = 0.25  #: simulated seconds between progress reports [s]
     #: derailment criterion: Y/Q above ``yq_limit`` over ``yq_distance`` metres stops the run
@@ -45,6 +72,12 @@ class SolverSpec:
     yq_distance: float = 2.0
 
     def __post_init__(self) -> None:
+        if self.method not in METHODS:
+            raise InputError("solver.method", self.method, " or ".join(METHODS))
+        if not 0.0 < self.jacobian_interval <= 1.0:
+            raise InputError(
+                "solver.jacobian_interval", self.jacobian_interval, "between 0 and 1 s"
+            )
         if self.time_step is not None and not 1e-6 <= self.time_step <= 5e-3:
             raise InputError("solver.time_step", self.time_step, "between 1e-6 and 5e-3 s")
         if not 1.0 <= self.output_rate <= 20000.0:
@@ -55,16 +88,23 @@ class SolverSpec:
             raise InputError("solver.yq_distance", self.yq_distance, "between 0 and 1000 m")
 
 
-def auto_time_step(speed: float) -> float:
-    """RK4 step [s] for the contact and creep stiffness at a forward speed [m/s].
+def auto_time_step(speed: float, method: str = "ros2") -> float:
+    """Fixed step [s] of ``method`` at a forward speed [m/s].
 
-    1/3 ms from 5 m/s up: on the `curve` case (tram35, 25 km/h) halving it changes the
+    rk4: 1/3 ms from 5 m/s up. On the `curve` case (tram35, 25 km/h) halving it changes the
     frictional energy of B1 by 0.001 % and its peak lateral force by 0.08 %
-    (docs/validation/vehicle.md), and RK4 stays stable up to about 1 ms there. Creep damping
-    of the wheel spin and of the axle's lateral motion grows as 1/V, so below 5 m/s the step
-    shrinks in proportion.
+    (docs/validation/vehicle.md); RK4 turns unstable at about 0.6 ms on `edcs` (the creep
+    damping of the wheel spins, −4500 1/s at 36 km/h).
+
+    ros2, ros34pw2: 0.5 ms from 5 m/s up. The stiff creep and drive modes are implicit, so
+    the step is set by accuracy: on `edcs` (15 s, against RK4 at 1/12 ms) the frictional
+    energy of every bogie is within 0.2 % at 0.5 ms, 0.55 % at 0.75 ms and 1 % at 1 ms,
+    where the flange-impact oscillations (about 160 Hz) are no longer followed
+    (docs/performance.md).
+
+    Creep damping grows as 1/V, so below 5 m/s both steps shrink in proportion.
     """
-    step = 1.0 / 3000.0
+    step = 1.0 / 3000.0 if method == "rk4" else 0.5e-3
     return float(step * min(1.0, max(speed, 0.25) / 5.0))
 
 
@@ -178,7 +218,7 @@ class Simulation:
         self.drive_layout = DriveLayout(n_wheels if self.drive.motors else 0,
                                         vehicle.n_axles if self.drive.motors else 0)
         self.n_state = self.index_drive + self.drive_layout.size
-        self.time_step = self.solver.time_step or auto_time_step(self.speed)
+        self.time_step = self.solver.time_step or auto_time_step(self.speed, self.solver.method)
         self._args = self._arguments()
 
     # -- arrays for the numba core -----------------------------------------------------------
@@ -371,6 +411,19 @@ class Simulation:
         n_wheels = 2 * self.vehicle.n_axles
         n_bogies = len(self.vehicle.bogie_names)
         k1, k2, k3, k4, stage, diagnostics = allocate(self.n_state, n_wheels)
+        rosenbrock = self.solver.method in ROSENBROCK_METHODS
+        method = METHOD_ROSENBROCK if rosenbrock else METHOD_RK4
+        blocks = allocate_blocks(
+            self.jacobian_blocks() if rosenbrock else np.full((0, 1), -1),
+            self.n_state, n_wheels, self.index_speed,
+        )
+        a, c, m, stage_time, gamma = rosenbrock_tableau(
+            self.solver.method if rosenbrock else "ros2"
+        )
+        tableau = (a, c, m, stage_time, gamma, np.zeros((m.size, self.n_state)))
+        refresh_every = max(1, int(round(self.solver.jacobian_interval / dt)))
+        jacobian = self._jacobian_state(refresh_every, n_wheels)
+        counters = np.zeros(N_COUNTERS, dtype=np.int64)
         edcs_on = self.drive.mode == "edcs"
         buffers = self._edcs_buffers(dt, n_bogies)
         edcs = (
@@ -387,11 +440,13 @@ class Simulation:
         compile_start = time.perf_counter()
         probe = self.initial_guess()
         run_chunk(
-            0.0, probe, dt, 1, 1, 0, 0, np.zeros(1), np.zeros((1, self.n_state)),
+            method, 0.0, probe, dt, 1, 1, 0, 0, np.zeros(1), np.zeros((1, self.n_state)),
             np.zeros((1, n_wheels, N_DIAG)), np.zeros((1, n_bogies)), self._args,
             k1, k2, k3, k4, stage, diagnostics, False, edcs, self.wheel_speed,
             self.torque_reference, bogie_authority.copy(),
             (safety[0], safety[1], np.zeros(n_wheels), safety[3]),
+            blocks, self._jacobian_state(refresh_every, n_wheels),
+            tableau, np.zeros(N_COUNTERS, dtype=np.int64),
         )
         self.evaluate(probe)
         compile_time = time.perf_counter() - compile_start
@@ -413,11 +468,10 @@ class Simulation:
             todo = min(chunk, n_steps - steps_done)
             try:
                 t, steps_done, record_index, status = run_chunk(
-                    t, state, dt, todo, record_every, steps_done, record_index, record_time,
+                    method, t, state, dt, todo, record_every, steps_done, record_index, record_time,
                     record_state, record_diag, record_authority, self._args, k1, k2, k3, k4, stage,
                     diagnostics, edcs_on, edcs, self.wheel_speed, self.torque_reference,
-                    bogie_authority,
-                    safety,
+                    bogie_authority, safety, blocks, jacobian, tableau, counters,
                 )
                 if progress is not None:
                     progress(t, self.duration)
@@ -446,7 +500,9 @@ class Simulation:
             "setup_time_s": setup_time,
             "n_steps": steps_done,
             "time_step_s": dt,
-            "integrator": "rk4 (fixed step)",
+            "n_rhs": int(counters[C_RHS]),
+            "n_jacobians": int(counters[C_JACOBIANS]),
+            "integrator": INTEGRATOR_TEXT[self.solver.method],
             "output_rate_hz": 1.0 / (record_every * dt),
             "speed": self.speed,
         }
@@ -455,6 +511,42 @@ class Simulation:
             self, record_time[:record_index], record_state[:record_index],
             record_diag[:record_index], meta, record_authority[:record_index],
         )
+
+    def _jacobian_state(self, refresh_every: int, n_wheels: int) -> tuple:
+        """(steps between updates, steps since the last, authority per axle and saturated
+        flag per wheel at the last update, torque limit of the references [N m])."""
+        from tramdyn.drive.escs import E_TORQUE_LIMIT
+
+        limit = float(self._args[ARG_ESCS_PARAMS][E_TORQUE_LIMIT]) if self.drive.motors else 0.0
+        return (
+            refresh_every, np.array([refresh_every]), self.axle_authority.copy(),
+            np.full(n_wheels, -1.0), limit * (1.0 - 1e-9) if limit > 0.0 else np.inf,
+        )
+
+    def jacobian_blocks(self) -> np.ndarray:
+        """State indices of the per-axle Jacobian blocks of the ros2 method, padded with −1.
+
+        One block per axle: its coordinates and velocities except the pitch (the pitch of an
+        axle is its spin), its wheel spins and the states of its two drives and electric shaft.
+        """
+        vehicle = self.vehicle
+        nb = vehicle.n_bodies
+        rows = []
+        for a in range(vehicle.n_axles):
+            body = int(vehicle.axle_body[a])
+            dofs = [k for k in range(6) if k != DOF_PITCH]
+            index = [6 * body + k for k in dofs] + [6 * nb + 6 * body + k for k in dofs]
+            index += sorted({12 * nb + int(k) for k in vehicle.axle_spin[a]})
+            if self.drive.motors:
+                layout = self.drive_layout
+                for wheel in (2 * a, 2 * a + 1):
+                    start = self.index_drive + layout.wheel(wheel)
+                    index += list(range(start, start + WHEEL_STATES))
+                start = self.index_drive + layout.axle(a)
+                index += list(range(start, start + AXLE_STATES))
+            rows.append(index)
+        width = max(len(r) for r in rows)
+        return np.array([r + [-1] * (width - len(r)) for r in rows], dtype=np.int64)
 
     def _axle_bogie_index(self) -> np.ndarray:
         """Index (0, 1, ... from the front) of the bogie of every axle."""

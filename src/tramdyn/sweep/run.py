@@ -10,12 +10,21 @@ Workers compute the case, its metrics and its NetCDF file (as bytes); the client
 bytes and the table, so a remote cluster needs no shared file system. The table is rewritten
 whole from the accumulated rows after every finished case (temporary file + ``os.replace``):
 at any moment ``results.parquet`` is a complete table of every case finished so far.
+
+A worker process that dies (killed, out of memory, a crash in compiled code) takes its case
+with it; the scheduler runs that case again on another worker, up to Dask's
+``distributed.scheduler.allowed-failures`` times (default 3), and then reports ``KilledWorker``:
+the case is recorded as failed and the study goes on. The local cluster sends each worker one
+case at a time (``worker-saturation`` 1.0), so a dying worker never holds a queued, innocent
+case that would count as having killed it.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import os
+import socket
 import time
 import traceback
 from collections.abc import Callable
@@ -23,7 +32,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from tramdyn.errors import InputError
+from tramdyn.errors import ComputationError, InputError
 from tramdyn.io import atomic_path, write_text_atomic
 from tramdyn.sweep.study import Case, Study
 
@@ -31,8 +40,18 @@ TABLE_NAME = "results.parquet"
 STUDY_FILE = "study.json"
 RUNS_DIR = "runs"
 #: columns every row has, before the override and metric columns
-BASE_COLUMNS = ("case_id", "status", "error", "wall_time_s", "sim_wall_time_s", "netcdf", "metrics")
-TASK_RETRIES = 2  # a task whose worker died is resubmitted this often by the scheduler
+BASE_COLUMNS = (
+    "case_id", "status", "error", "wall_time_s", "sim_wall_time_s", "worker", "netcdf", "metrics",
+)
+#: a task that raises is run again this often (run_case returns failures as rows, so this only
+#: catches errors outside it, e.g. unpickling); a dying worker is covered by allowed-failures
+TASK_RETRIES = 2
+#: simulated time of the warm-up run [s]: a few steps are enough to compile every kernel
+WARM_UP_DURATION = 0.05
+#: how long to wait for the local cluster's workers to come up [s]
+WORKER_START_TIMEOUT = 300.0
+#: scheduler settings of the local cluster (see the module docstring)
+LOCAL_SCHEDULER_CONFIG = {"distributed.scheduler.worker-saturation": 1.0}
 
 
 def run_case(base: str, set_args: list[str], metric_names: list[str]) -> dict[str, Any]:
@@ -40,9 +59,10 @@ def run_case(base: str, set_args: list[str], metric_names: list[str]) -> dict[st
 
     Returns ``status`` ('ok' or 'failed'), ``error`` (message, '' when ok), ``wall_time_s``
     (the whole task on the worker [s]), ``sim_wall_time_s`` (the integration alone [s]),
-    ``metrics`` (dict) and ``netcdf_bytes`` (the results file as written by
-    :func:`tramdyn.sim.results.write_dataset`, None when the case failed before running). The
-    file is encoded here, on the worker, so that the client only copies bytes to disk.
+    ``metrics`` (dict), ``worker`` (``host:pid`` of the process that ran it) and
+    ``netcdf_bytes`` (the results file as written by :func:`tramdyn.sim.results.write_dataset`,
+    None when the case failed before running). The file is encoded here, on the worker, so that
+    the client only copies bytes to disk.
     """
     from tramdyn.scenarios.build import build_simulation
     from tramdyn.scenarios.schema import load_scenario
@@ -51,7 +71,7 @@ def run_case(base: str, set_args: list[str], metric_names: list[str]) -> dict[st
     start = time.perf_counter()
     result: dict[str, Any] = {
         "status": "failed", "error": "", "metrics": {}, "netcdf_bytes": None,
-        "sim_wall_time_s": math.nan,
+        "sim_wall_time_s": math.nan, "worker": f"{socket.gethostname()}:{os.getpid()}",
     }
     try:
         spec = load_scenario(base, set_args)
@@ -85,6 +105,78 @@ def _netcdf_bytes(data) -> bytes:
 
 def _one_line(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {' '.join(str(exc).split())}"
+
+
+def _task_error(exc: BaseException) -> str:
+    """The error column of a task that did not return: KilledWorker said plainly."""
+    from distributed import KilledWorker
+
+    if isinstance(exc, KilledWorker):
+        return (
+            f"KilledWorker: the worker process died each of the {exc.allowed_failures + 1} "
+            f"times it ran this case (last {exc.last_worker.address}; Dask "
+            "distributed.scheduler.allowed-failures = "
+            f"{exc.allowed_failures}); see the worker logs"
+        )
+    return _one_line(exc)
+
+
+def warm_up(study: Study) -> float:
+    """Compile the engine in this process, or load it from the numba cache, by running the
+    first case of ``study`` that validates for :data:`WARM_UP_DURATION`; returns the seconds
+    spent. Processes started afterwards on this machine then load the compiled kernels from the
+    cache instead of each compiling them. A case that fails here is left to its worker to
+    record; this never raises for a bad case.
+    """
+    from tramdyn.scenarios.build import build_simulation
+    from tramdyn.scenarios.schema import load_scenario
+
+    start = time.perf_counter()
+    for case in study.expand()[:5]:
+        try:
+            spec = load_scenario(study.base, case.set_args() + [f"duration={WARM_UP_DURATION}"])
+        except Exception:  # noqa: BLE001 - a bad case: try the next one
+            continue
+        try:
+            build_simulation(spec).run()
+        except Exception:  # noqa: BLE001 - its worker will report it
+            pass
+        break
+    return time.perf_counter() - start
+
+
+def numba_cache_is_cold() -> bool:
+    """True when the numba cache holds no compiled kernel of the engine (``tramdyn.sim``).
+
+    The cache folder is ``NUMBA_CACHE_DIR`` (tramdyn sets it, one folder per source digest,
+    see ``tramdyn/__init__.py``), else numba's default ``__pycache__`` next to the sources.
+    """
+    import tramdyn
+
+    folder = os.environ.get("NUMBA_CACHE_DIR")
+    if folder:
+        index_files = Path(folder).glob("sim_*/*.nbi")  # numba: one folder per source folder
+    else:
+        index_files = (Path(tramdyn.__file__).parent / "sim" / "__pycache__").glob("*.nbi")
+    return next(iter(index_files), None) is None
+
+
+def local_cluster(workers: int = 2, threads_per_worker: int = 1, **options: Any):
+    """A ``distributed.LocalCluster`` of ``workers`` processes (with nannies, which restart a
+    worker that dies) set up as :func:`run_study` uses it; ``options`` go to LocalCluster."""
+    import dask
+    from distributed import LocalCluster
+
+    settings = {
+        "n_workers": workers,
+        "threads_per_worker": threads_per_worker,
+        "processes": True,
+        "dashboard_address": None,
+        "silence_logs": 40,  # logging.ERROR: the progress bar is the user's view
+    }
+    settings.update(options)
+    with dask.config.set(LOCAL_SCHEDULER_CONFIG):  # read when the scheduler starts
+        return LocalCluster(**settings)
 
 
 @dataclass
@@ -169,6 +261,7 @@ def _row(case: Case, override_keys: list[str], metric_names: list[str], result: 
         "error": result.get("error", ""),
         "wall_time_s": float(result.get("wall_time_s", math.nan)),
         "sim_wall_time_s": float(result.get("sim_wall_time_s", math.nan)),
+        "worker": result.get("worker"),
         "netcdf": result.get("netcdf"),
         "metrics": ",".join(metric_names),
     }
@@ -196,6 +289,8 @@ def run_study(
     progress: bool = True,
     on_row: Callable[[dict[str, Any]], None] | None = None,
     client: Any = None,
+    runner: Callable[[str, list[str], list[str]], dict[str, Any]] = run_case,
+    warm: bool | None = None,
 ) -> SweepSummary:
     """Run the cases of ``study`` not yet done in ``out_dir`` on Dask; see the module docstring.
 
@@ -203,6 +298,13 @@ def run_study(
     ``LocalCluster`` of ``workers`` processes with ``threads_per_worker`` threads runs the cases.
     ``client`` is an open ``distributed.Client`` to use instead (left open afterwards).
     ``on_row`` is called with each new row after it is written (used by the tests to interrupt).
+    ``runner`` is the function the workers call per case, with the arguments and result of
+    :func:`run_case` (the default); the tests wrap it to hold or kill a worker mid-case.
+    ``warm``: with the local cluster, :func:`warm_up` this process while the workers start, so
+    that they load the engine from the numba cache rather than all compiling it at once (one
+    compilation on one core instead of one per worker competing for the cores). ``None``: only
+    when :func:`numba_cache_is_cold` (on a filled cache it would only add this process's
+    loading time). Never for a given scheduler or client, whose workers may be elsewhere.
     """
     if workers < 1:
         raise InputError("--workers", workers, "at least 1")
@@ -230,21 +332,30 @@ def run_study(
         summary.failed_in_table = sum(r.get("status") == "failed" for r in rows.values())
         return summary
 
-    from distributed import Client, LocalCluster, as_completed
+    from distributed import Client, as_completed
 
     cluster = None
     own_client = client is None
     if not own_client:
         pass  # the caller's client, left open
     elif scheduler is None:
-        cluster = LocalCluster(
-            n_workers=workers,
-            threads_per_worker=threads_per_worker,
-            processes=True,
-            dashboard_address=None,
-            silence_logs=40,  # logging.ERROR: the progress bar is the user's view
-        )
-        client = Client(cluster)
+        cluster = local_cluster(0, threads_per_worker)  # the scheduler alone starts at once
+        try:
+            cluster.scale(workers)  # the workers start in the background ...
+            client = Client(cluster)
+            if numba_cache_is_cold() if warm is None else warm:
+                warm_up(study)  # ... while this process compiles or loads the engine
+            client.wait_for_workers(workers, timeout=WORKER_START_TIMEOUT)
+        except BaseException as exc:
+            if client is not None:
+                client.close()
+            cluster.close()
+            if isinstance(exc, TimeoutError):
+                raise ComputationError(
+                    f"the local cluster did not start {workers} workers in "
+                    f"{WORKER_START_TIMEOUT:g} s"
+                ) from None
+            raise
     else:
         try:
             client = Client(scheduler, timeout="10s")
@@ -254,24 +365,37 @@ def run_study(
             ) from None
     by_key = {}
     try:
+        # one batch, so that the scheduler sees the whole group at once and queues it, handing
+        # cases out as workers become free (unique keys: a rerun is a new task)
         prefix = f"tramdyn-case-{study.fingerprint()[:8]}"
-        for case in todo:
-            future = client.submit(
-                run_case, study.base, case.set_args(), list(study.metrics),
-                key=f"{prefix}-{case.case_id}-{time.time_ns()}", retries=TASK_RETRIES, pure=False,
-            )
-            by_key[future.key] = (future, case)
+        stamp = time.time_ns()
+        futures = client.map(
+            runner,
+            [study.base] * len(todo),
+            [case.set_args() for case in todo],
+            [list(study.metrics)] * len(todo),
+            key=[f"{prefix}-{case.case_id}-{stamp}" for case in todo],
+            retries=TASK_RETRIES,
+            pure=False,
+        )
+        by_key = {future.key: (future, case) for future, case in zip(futures, todo, strict=True)}
         bar, task = _progress(progress, len(todo), study.name)
         try:
-            for future in as_completed([f for f, _ in by_key.values()]):
+            # results are fetched as each task finishes (with_results), so a worker that dies
+            # later cannot take a finished result with it; the loop is this client's (another
+            # client may be the process's default, e.g. in the tests)
+            completed = as_completed(
+                futures, loop=client.loop, with_results=True, raise_errors=False
+            )
+            for future, value in completed:
                 case = by_key[future.key][1]
                 if future.status == "error":  # the task raised, or its workers kept dying
                     exc = future.exception()
-                    result = {"status": "failed", "error": _one_line(exc), "metrics": {}}
-                elif future.status != "finished":
+                    result = {"status": "failed", "error": _task_error(exc), "metrics": {}}
+                elif future.status != "finished" or not isinstance(value, dict):
                     result = {"status": "failed", "error": f"task {future.status}", "metrics": {}}
                 else:
-                    result = future.result()
+                    result = value
                 encoded = result.pop("netcdf_bytes", None)
                 if encoded is not None:
                     relative = f"{RUNS_DIR}/{case.case_id}.nc"

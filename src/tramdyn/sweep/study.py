@@ -7,13 +7,19 @@ The YAML form (the contract of issue 9)::
     grid:                           # every combination (product) of these values
       track.curve.radius: [50, 100]
       vehicle.load: [tare, full]
+    linked:                         # optional: more grid axes, each a list of override
+      operating_point:              # mappings whose keys change together
+        - {track.curve.radius: 25, speed: 3.536}
+        - {track.curve.radius: 200, speed: 10.0}
     cases:                          # optional extra cases, each a dict of overrides
       - {speed: 5.0}
     seeds: [1, 2]                   # optional: track.irregularity.seed, crossed with every case
     metrics: [frictional_energy, edcs_off_delay, edcs_on_delay, edcs_switch_count]
 
 A case is the dict of its resolved overrides (``set``, then the grid point or extra case, then
-the seed). Its id is a hash of ``base`` and those overrides, so it does not depend on the order
+the seed). A grid point takes one value of every ``grid`` key and one mapping of every
+``linked`` axis (the axes in file order, ``grid`` before ``linked``); a key may belong to one
+axis only. Its id is a hash of ``base`` and those overrides, so it does not depend on the order
 of the cases in the file; the study fingerprint hashes the whole definition.
 """
 
@@ -30,7 +36,9 @@ import yaml
 
 from tramdyn.errors import InputError
 
-STUDY_KEYS = ("base", "set", "grid", "cases", "seeds", "metrics", "name", "description")
+STUDY_KEYS = (
+    "base", "set", "grid", "linked", "cases", "seeds", "metrics", "name", "description",
+)
 SEED_KEY = "track.irregularity.seed"
 PRESET_DIR = Path(__file__).resolve().parent / "presets"
 
@@ -54,6 +62,8 @@ class Study:
     base: str
     set: dict[str, Any] = field(default_factory=dict)
     grid: dict[str, list[Any]] = field(default_factory=dict)
+    #: axis name -> list of override mappings (the keys of one mapping change together)
+    linked: dict[str, list[dict[str, Any]]] = field(default_factory=dict)
     cases: list[dict[str, Any]] = field(default_factory=list)
     seeds: list[int] = field(default_factory=list)
     metrics: list[str] = field(default_factory=list)
@@ -62,7 +72,7 @@ class Study:
 
     def definition(self) -> dict[str, Any]:
         """The parts that decide what is computed (name and description left out)."""
-        return {
+        definition = {
             "base": self.base,
             "set": self.set,
             "grid": self.grid,
@@ -70,6 +80,9 @@ class Study:
             "seeds": self.seeds,
             "metrics": self.metrics,
         }
+        if self.linked:  # only when used: the fingerprints of older studies stay the same
+            definition["linked"] = self.linked
+        return definition
 
     def fingerprint(self) -> str:
         """Hash of the definition; a changed study has a different fingerprint."""
@@ -78,10 +91,15 @@ class Study:
     def expand(self) -> list[Case]:
         """Every case: the grid product, then the extra cases, each crossed with the seeds."""
         points: list[dict[str, Any]] = []
-        if self.grid:
-            keys = list(self.grid)
-            for values in itertools.product(*(self.grid[k] for k in keys)):
-                points.append(dict(zip(keys, values, strict=True)))
+        # every axis as a list of override mappings: a grid key's values become {key: value}
+        axes = [[{key: value} for value in values] for key, values in self.grid.items()]
+        axes += [list(mappings) for mappings in self.linked.values()]
+        if axes:
+            for combination in itertools.product(*axes):
+                point: dict[str, Any] = {}
+                for overrides in combination:
+                    point.update(overrides)
+                points.append(point)
         points.extend(dict(c) for c in self.cases)
         if not points:
             points = [{}]
@@ -150,6 +168,28 @@ def load_study(spec: str | Path) -> Study:
     for key, values in grid.items():
         if not isinstance(values, list) or not values:
             raise InputError(f"study grid.{key}", values, "a non-empty list of values")
+    linked = _mapping(data, "linked")
+    axis_of = {str(key): "grid" for key in grid}  # which axis sets each key
+    for name, mappings in linked.items():
+        if (
+            not isinstance(mappings, list)
+            or not mappings
+            or not all(isinstance(m, dict) and m for m in mappings)
+        ):
+            raise InputError(
+                f"study linked.{name}", mappings, "a non-empty list of mappings of overrides"
+            )
+        keys = sorted({str(k) for m in mappings for k in m})
+        for key in keys:
+            # the same key, or a key and one of its parts (track.curve, track.curve.radius), in
+            # two axes would make the case depend on the order of the axes
+            clash = next((k for k in axis_of if _overlaps(k, key)), None)
+            if clash is not None:
+                raise InputError(
+                    f"study linked.{name}", key,
+                    f"keys set by no other axis ({clash} is set by {axis_of[clash]})",
+                )
+        axis_of.update(dict.fromkeys(keys, f"linked.{name}"))
     cases = data.get("cases") or []
     if not isinstance(cases, list) or not all(isinstance(c, dict) for c in cases):
         raise InputError("study cases", cases, "a list of mappings of dotted keys to values")
@@ -168,12 +208,21 @@ def load_study(spec: str | Path) -> Study:
         base=base,
         set={str(k): v for k, v in set_.items()},
         grid={str(k): list(v) for k, v in grid.items()},
+        linked={
+            str(name): [{str(k): v for k, v in m.items()} for m in mappings]
+            for name, mappings in linked.items()
+        },
         cases=[{str(k): v for k, v in c.items()} for c in cases],
         seeds=list(seeds),
         metrics=list(metrics),
         name=str(data.get("name") or path.stem),
         description=str(data.get("description") or ""),
     )
+
+
+def _overlaps(first: str, second: str) -> bool:
+    """True when two dotted keys name the same setting or one contains the other."""
+    return first == second or first.startswith(second + ".") or second.startswith(first + ".")
 
 
 def _mapping(data: dict, key: str) -> dict:

@@ -51,11 +51,11 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import NamedTuple
 
-import numba
 import numpy as np
 
 from tramdyn.errors import InputError
 from tramdyn.io import atomic_path
+from tramdyn.kernel import kernel
 from tramdyn.track.erri import (
     COMPONENT_UNITS,
     COMPONENTS,
@@ -104,7 +104,7 @@ class IrregularityValues(NamedTuple):
 # -- run-time kernels ---------------------------------------------------------------------------
 
 
-@numba.njit(cache=True)
+@kernel
 def _grid_position(s, s_start, step, n_rows):
     """(lower row, fraction) of s on the even grid, clamped to the table."""
     position = (s - s_start) / step
@@ -116,14 +116,14 @@ def _grid_position(s, s_start, step, n_rows):
     return row, position - row
 
 
-@numba.njit(cache=True)
+@kernel
 def interpolate_column(s, s_start, step, table, column):
     """Value of one ``column`` of ``table`` at s [m]: linear on the even grid, O(1)."""
     row, fraction = _grid_position(s, s_start, step, table.shape[0])
     return table[row, column] + fraction * (table[row + 1, column] - table[row, column])
 
 
-@numba.njit(cache=True)
+@kernel
 def interpolate_row(s, s_start, step, table, out):
     """All columns of ``table`` at s [m] into ``out`` (length = number of columns)."""
     row, fraction = _grid_position(s, s_start, step, table.shape[0])
@@ -132,7 +132,7 @@ def interpolate_row(s, s_start, step, table, out):
         out[column] = low + fraction * (table[row + 1, column] - low)
 
 
-@numba.njit(cache=True)
+@kernel
 def interpolate_row_slope(s, s_start, step, table, out):
     """d/ds of every column at s [1 or rad/m] into ``out``: the slope of the linear piece
     (0 outside the table, where the values are held)."""

@@ -42,6 +42,7 @@ import numba
 import numpy as np
 
 from tramdyn.errors import InputError
+from tramdyn.kernel import kernel
 
 #: Distance between the contact points of the two rails [m] (2 b, b = 0.75 m, REFERENCE.md §1):
 #: converts a superelevation into a cant angle.
@@ -204,7 +205,7 @@ _GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(8)
 _PANEL_PHASE = 0.5
 
 
-@numba.njit(cache=True)
+@kernel
 def segment_offset(u, heading0, curvature0, curvature_slope):
     """Plan-view displacement (dx, dy) [m] after a distance u [m] along one segment.
 
@@ -234,7 +235,7 @@ def segment_offset(u, heading0, curvature0, curvature_slope):
     return 0.5 * panel * dx, 0.5 * panel * dy
 
 
-@numba.njit(cache=True)
+@kernel
 def find_segment(s, segment_start):
     """Index i with segment_start[i] <= s < segment_start[i + 1] (binary search); -1 if s is
     before the first segment, the last index beyond the last start."""
@@ -251,7 +252,7 @@ def find_segment(s, segment_start):
     return low
 
 
-@numba.njit(cache=True)
+@kernel
 def track_state(s, segment_start, curvature, curvature_slope, cant, cant_slope, heading, x, y):
     """Track geometry at one position s [m] along the centre line.
 
