@@ -58,7 +58,7 @@ study = load_study(sys.argv[1])
 out = Path(sys.argv[2])
 out.mkdir()
 
-statuses, case_seconds = [], []
+statuses, case_seconds, case_cpu_seconds = [], [], []
 
 def one_pass(tag):
     for case in study.expand():
@@ -66,13 +66,15 @@ def one_pass(tag):
         (out / f"{case.case_id}-{tag}.nc").write_bytes(result["netcdf_bytes"])
         statuses.append(result["status"])
         case_seconds.append(result["wall_time_s"])
+        case_cpu_seconds.append(result["cpu_time_s"])
 
 one_pass("first")
 first = time.perf_counter() - start
 start = time.perf_counter()
 one_pass("loaded")
 print(json.dumps({"seconds": first, "loaded_seconds": time.perf_counter() - start,
-                  "statuses": statuses, "case_seconds": case_seconds}))
+                  "statuses": statuses, "case_seconds": case_seconds,
+                  "case_cpu_seconds": case_cpu_seconds}))
 """
 
 SWEEP = """
@@ -86,7 +88,9 @@ summary = run_study(study, sys.argv[2], workers=workers, progress=False, warm=wa
 first = time.perf_counter() - start
 rows = read_results(sys.argv[2])
 result = {"seconds": first, "statuses": [r["status"] for r in rows],
-          "case_seconds": [r["wall_time_s"] for r in rows], "computed": summary.computed}
+          "case_seconds": [r["wall_time_s"] for r in rows],
+          "case_cpu_seconds": [r["cpu_time_s"] for r in rows], "computed": summary.computed,
+          "start_s": summary.start_time_s, "warm_up_s": summary.warm_up_time_s}
 if sys.argv[5] == "1":  # loaded: a running cluster whose workers have each run a case
     from distributed import Client
     from tramdyn.sweep.run import local_cluster, run_case
@@ -99,9 +103,9 @@ if sys.argv[5] == "1":  # loaded: a running cluster whose workers have each run 
         again = run_study(study, sys.argv[2] + "-loaded", client=client, progress=False)
         result["loaded_seconds"] = time.perf_counter() - start
         result["loaded_computed"] = again.computed
-        result["loaded_case_seconds"] = [
-            r["wall_time_s"] for r in read_results(sys.argv[2] + "-loaded")
-        ]
+        loaded_rows = read_results(sys.argv[2] + "-loaded")
+        result["loaded_case_seconds"] = [r["wall_time_s"] for r in loaded_rows]
+        result["loaded_case_cpu_seconds"] = [r["cpu_time_s"] for r in loaded_rows]
 print(json.dumps(result))
 """
 
@@ -228,6 +232,15 @@ def main() -> None:
         runs["sequential_cached"]["case_seconds"][16:])
     figures["cached"]["sweep_case_work_s"] = sum(runs["sweep_cached"]["case_seconds"])
     figures["loaded"]["sweep_case_work_s"] = sum(runs["sweep_cached"]["loaded_case_seconds"])
+    # CPU time over wall time inside the cases: 1 when each process had a core to itself
+    figures["loaded"]["sequential_cpu_share"] = sum(
+        runs["sequential_cached"]["case_cpu_seconds"][16:]) / figures["loaded"][
+        "sequential_case_work_s"]
+    figures["loaded"]["sweep_cpu_share"] = sum(
+        runs["sweep_cached"]["loaded_case_cpu_seconds"]) / figures["loaded"]["sweep_case_work_s"]
+    for state in ("cold", "cached"):
+        figures[state]["sweep_start_s"] = runs[f"sweep_{state}"]["start_s"]
+        figures[state]["sweep_warm_up_s"] = runs[f"sweep_{state}"]["warm_up_s"]
     commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
                             capture_output=True, text=True).stdout.strip()
     report = {

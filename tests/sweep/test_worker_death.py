@@ -120,7 +120,7 @@ def test_a_worker_killed_while_it_runs_a_case_is_replaced_and_the_case_rerun(tmp
 
     def kill_when_held():
         pid_file = folder / "pid"
-        deadline = time.monotonic() + 300.0  # only bounds a broken test
+        deadline = time.monotonic() + 1800.0  # only bounds a broken test (no-JIT runs are slow)
         while not pid_file.exists() and time.monotonic() < deadline:
             time.sleep(0.02)
         if pid_file.exists():

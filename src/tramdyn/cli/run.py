@@ -25,7 +25,6 @@ def run_command(
     """Run a scenario: tram dynamics in the time domain, results as NetCDF."""
     from tramdyn.scenarios.build import build_simulation
     from tramdyn.scenarios.schema import load_scenario
-    from tramdyn.sim.results import write_dataset
 
     if out is not None:
         check_output_path(out, "--out", overwrite, suffix=".nc")
@@ -47,6 +46,8 @@ def run_command(
     else:
         data = simulation.run()
     if out is not None:
+        from tramdyn.sim.results import write_dataset  # xarray: after the run, not before
+
         write_dataset(data, out)
     _summary(data, spec, out)
     status = data.attrs["status"]

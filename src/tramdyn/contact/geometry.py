@@ -344,7 +344,7 @@ def wheel_on_rail(
     return h0
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True)
 def _build_table(
     u_grid,
     tilt_grid,
@@ -361,11 +361,13 @@ def _build_table(
     rail_normal_z,
     rail_curvature,
 ):
+    # Serial: with ``parallel=True`` and prange the build took 0.61 s instead of 0.58 s on this
+    # 2-core machine and compiling it 6.5 s instead of 5.1 s; the tables are kept on disk anyway.
     nu = u_grid.size
     nt = tilt_grid.size
     values = np.empty((N_SLOTS, N_QUANTITIES, nu, nt))
     height = np.empty((nu, nt))
-    for node in numba.prange(nu * nt):
+    for node in range(nu * nt):
         i = node // nt
         k = node % nt
         out = np.empty((N_SLOTS, N_QUANTITIES))

@@ -118,7 +118,7 @@ class SolverModel(_Model):
     )
     time_step: float | None = Field(None, ge=1e-6, le=5e-3, description="[s], null: automatic")
     jacobian_interval: float = Field(
-        0.05, gt=0.0, le=1.0, description="[s] longest time between Jacobian updates (ros2)"
+        0.1, gt=0.0, le=1.0, description="[s] longest time between Jacobian updates (ros2)"
     )
     output_rate: float = Field(200.0, ge=1.0, le=20000.0, description="[Hz]")
     yq_limit: float = Field(1.5, ge=0.1, le=10.0, description="derailment quotient limit")

@@ -21,14 +21,17 @@ reference has come off or gone onto its limit. A W-method stays of its order wit
 only its stability depends on W being close to the Jacobian:
 
 - a reference on its limit has no gain, so blocks taken there miss the stiff electric-shaft
-  loop that acts as soon as it comes off; kept for 50 ms, they let that loop grow (tram35,
-  `edcs`, full load: B4 derailed at 7.7 s). Renewing on the change fixes it. Blocks taken with
-  the limits lifted (a valid W too) also fixed it but cost accuracy where a reference stays on
-  its limit for seconds (B4 at tare: −6 % frictional energy at 0.5 ms);
+  loop that acts as soon as it comes off; kept until the next update, they let that loop
+  grow (tram35, `edcs`, full load: B4 derailed at 7.7 s). Renewing on the change fixes it.
+  Blocks taken with the limits lifted (a valid W too) also fixed it but cost accuracy where a
+  reference stays on its limit for seconds (B4 at tare: −6 % frictional energy at 0.5 ms);
 - renewing when a wheel's number of contact patches changes (tried: about 500 more updates in
-  `edcs`) changed the frictional energy by 0.01 %, so it is not done. The rest of
-the state (frames, carbodies, vehicle position and speed, frictional energies) is integrated
-explicitly by the same formulas (Heun's method for those components).
+  `edcs`) changed the frictional energy by 0.01 %, so it is not done.
+
+W also holds, in the block rows, the column of the vehicle speed (the creepages depend on it
+stiffly; without it ROS2 lost an order where the speed changes). The rest of the state
+(frames, carbodies, vehicle position and speed, frictional energies) is integrated explicitly
+by the same formulas (Heun's method for those components).
 
 One ROS2 step costs two right-hand sides and two block solves. RK4 is kept as ``method="rk4"``:
 it is the tight reference of the accuracy checks and the convergence tests.
@@ -407,7 +410,9 @@ def run_chunk(
                     if abs(axle_authority[a] - authority_at_update[a]) > AUTHORITY_CHANGE:
                         refresh = True
             # a reference coming off (or going onto) its limit switches the electric shaft's
-            # loop gain on (off): renew the blocks at once
+            # loop gain on (off): renew the blocks at once. Only on coming off is a matter of
+            # stability; renewing on going onto it too keeps W's gain from outliving the
+            # shaft's (B4 at tare, 0.5 ms: -3.9 % frictional energy without it)
             for w in range(diagnostics.shape[0]):
                 saturated = 1.0 if abs(diagnostics[w, D_TORQUE_REFERENCE]) >= torque_limit else 0.0
                 if saturated != saturated_at_update[w]:

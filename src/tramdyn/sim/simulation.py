@@ -8,9 +8,13 @@ nothing of this layer runs inside the time-step loop.
 from __future__ import annotations
 
 import functools
+import hashlib
+import os
+import pickle
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 from scipy.optimize import root
@@ -20,6 +24,7 @@ from tramdyn.contact.geometry import ContactGeometry, GridSetup, TrackSetup, Whe
 from tramdyn.contact.hertz import combined_modulus
 from tramdyn.drive.dcs import AXLE_STATES, WHEEL_STATES, DriveLayout
 from tramdyn.errors import ComputationError, InputError
+from tramdyn.io import atomic_path
 from tramdyn.sim.integrate import (
     C_JACOBIANS,
     C_RHS,
@@ -64,7 +69,7 @@ class SolverSpec:
     method: str = "ros2"
     time_step: float | None = None  #: [s]; None: chosen from the speed (see ``auto_time_step``)
     #: ros2: longest simulated time between two updates of the Jacobian blocks [s]
-    jacobian_interval: float = 0.05
+    jacobian_interval: float = 0.1
     output_rate: float = 200.0  #: recorded samples per second [Hz]
     chunk: float = 0.25  #: simulated seconds between progress reports [s]
     #: derailment criterion: Y/Q above ``yq_limit`` over ``yq_distance`` metres stops the run
@@ -159,13 +164,64 @@ def _geometry(
     gauge_height: float,
     inclination: float,
 ) -> ContactGeometry:
+    """The contact-geometry tables of a vehicle: from memory, from the disk cache, or built.
+
+    Building them takes about 0.9 s, as long as everything else before the first time step of
+    a run together, so they are kept on disk (:func:`_geometry_cache_file`).
+    """
     from tramdyn.profiles.library import load_profile
 
-    return ContactGeometry.build(
-        WheelsetSetup(load_profile(wheel, "wheel"), flange_back, radius),
-        TrackSetup(load_profile(rail, "rail"), gauge, gauge_height, inclination),
+    wheel_profile = load_profile(wheel, "wheel")
+    rail_profile = load_profile(rail, "rail")
+    setups = (
+        WheelsetSetup(wheel_profile, flange_back, radius),
+        TrackSetup(rail_profile, gauge, gauge_height, inclination),
         GridSetup(lateral_range=0.012, roll_range=0.02, roll_steps=9),
     )
+    path = _geometry_cache_file(wheel_profile, rail_profile, setups)
+    if path is not None and path.is_file():
+        try:
+            with path.open("rb") as handle:
+                geometry = pickle.load(handle)
+            if isinstance(geometry, ContactGeometry):
+                return geometry
+        except Exception:  # a damaged or foreign file: build afresh and replace it
+            pass
+    geometry = ContactGeometry.build(*setups)
+    if path is not None:
+        try:
+            with atomic_path(path) as tmp, tmp.open("wb") as handle:
+                pickle.dump(geometry, handle, protocol=pickle.HIGHEST_PROTOCOL)
+        except OSError:  # a read-only cache: the tables are just not kept
+            pass
+    return geometry
+
+
+def _geometry_cache_file(wheel_profile, rail_profile, setups) -> Path | None:
+    """~/.cache/tramdyn/geometry/<package source digest>/<key>.pickle, or None when disabled
+    (``TRAMDYN_GEOMETRY_CACHE=0``).
+
+    The key hashes the profiles' points and every set-up number; the folder is that of the
+    package's numba cache (its source digest), so a change of the code starts a new cache.
+    """
+    if os.environ.get("TRAMDYN_GEOMETRY_CACHE", "1") == "0":
+        return None
+    from tramdyn import _numba_cache_dir
+
+    digest = hashlib.sha256()
+    for profile in (wheel_profile, rail_profile):
+        digest.update(np.ascontiguousarray(profile.y, dtype=float).tobytes())
+        digest.update(np.ascontiguousarray(profile.z, dtype=float).tobytes())
+        digest.update(repr((profile.kind, profile.flange_back_y, profile.tread_start_y)).encode())
+    for setup in setups:
+        digest.update(
+            repr({k: v for k, v in vars(setup).items() if k not in ("wheel", "rail")}).encode()
+        )
+    try:
+        folder = _numba_cache_dir()
+    except OSError:
+        return None
+    return folder.parent.parent / "geometry" / folder.name / f"{digest.hexdigest()[:24]}.pickle"
 
 
 @dataclass
@@ -402,8 +458,6 @@ class Simulation:
         initial_state: np.ndarray | None = None,
     ):
         """Run from static equilibrium (or ``initial_state``); returns the results Dataset."""
-        from tramdyn.sim.results import build_dataset
-
         dt = self.time_step
         record_every = max(1, int(round(1.0 / (self.solver.output_rate * dt))))
         n_steps = int(round(self.duration / dt))
@@ -507,6 +561,9 @@ class Simulation:
             "speed": self.speed,
         }
         meta["events"] = events
+        # imported here: xarray takes about 0.4 s to import, which need not delay the first step
+        from tramdyn.sim.results import build_dataset
+
         return build_dataset(
             self, record_time[:record_index], record_state[:record_index],
             record_diag[:record_index], meta, record_authority[:record_index],

@@ -41,7 +41,8 @@ STUDY_FILE = "study.json"
 RUNS_DIR = "runs"
 #: columns every row has, before the override and metric columns
 BASE_COLUMNS = (
-    "case_id", "status", "error", "wall_time_s", "sim_wall_time_s", "worker", "netcdf", "metrics",
+    "case_id", "status", "error", "wall_time_s", "cpu_time_s", "sim_wall_time_s", "worker",
+    "netcdf", "metrics",
 )
 #: a task that raises is run again this often (run_case returns failures as rows, so this only
 #: catches errors outside it, e.g. unpickling); a dying worker is covered by allowed-failures
@@ -58,7 +59,9 @@ def run_case(base: str, set_args: list[str], metric_names: list[str]) -> dict[st
     """Build and run one case (on a worker); never raises for a failing case.
 
     Returns ``status`` ('ok' or 'failed'), ``error`` (message, '' when ok), ``wall_time_s``
-    (the whole task on the worker [s]), ``sim_wall_time_s`` (the integration alone [s]),
+    (the whole task on the worker [s]), ``cpu_time_s`` (CPU time of the worker process over
+    the task [s]; well below the wall time when the cores are shared with other processes),
+    ``sim_wall_time_s`` (the integration alone [s]),
     ``metrics`` (dict), ``worker`` (``host:pid`` of the process that ran it) and
     ``netcdf_bytes`` (the results file as written by :func:`tramdyn.sim.results.write_dataset`,
     None when the case failed before running). The file is encoded here, on the worker, so that
@@ -69,6 +72,7 @@ def run_case(base: str, set_args: list[str], metric_names: list[str]) -> dict[st
     from tramdyn.sweep.metrics import compute_metrics
 
     start = time.perf_counter()
+    cpu_start = time.process_time()
     result: dict[str, Any] = {
         "status": "failed", "error": "", "metrics": {}, "netcdf_bytes": None,
         "sim_wall_time_s": math.nan, "worker": f"{socket.gethostname()}:{os.getpid()}",
@@ -89,6 +93,7 @@ def run_case(base: str, set_args: list[str], metric_names: list[str]) -> dict[st
         if not isinstance(exc, ValueError):
             result["traceback"] = traceback.format_exc(limit=5)
     result["wall_time_s"] = time.perf_counter() - start
+    result["cpu_time_s"] = time.process_time() - cpu_start
     return result
 
 
@@ -191,6 +196,10 @@ class SweepSummary:
     #: failed rows in the table after the call (this call's and earlier ones kept)
     failed_in_table: int = 0
     wall_time_s: float = 0.0
+    #: of which: starting the local cluster until its workers were up (with the warm-up) [s]
+    start_time_s: float = 0.0
+    #: of which: the warm-up in this process (0 when none) [s]
+    warm_up_time_s: float = 0.0
     computed_ids: list[str] = field(default_factory=list)
 
     @property
@@ -260,6 +269,7 @@ def _row(case: Case, override_keys: list[str], metric_names: list[str], result: 
         "status": result["status"],
         "error": result.get("error", ""),
         "wall_time_s": float(result.get("wall_time_s", math.nan)),
+        "cpu_time_s": float(result.get("cpu_time_s", math.nan)),
         "sim_wall_time_s": float(result.get("sim_wall_time_s", math.nan)),
         "worker": result.get("worker"),
         "netcdf": result.get("netcdf"),
@@ -344,8 +354,10 @@ def run_study(
             cluster.scale(workers)  # the workers start in the background ...
             client = Client(cluster)
             if numba_cache_is_cold() if warm is None else warm:
-                warm_up(study)  # ... while this process compiles or loads the engine
+                # ... while this process compiles or loads the engine
+                summary.warm_up_time_s = warm_up(study)
             client.wait_for_workers(workers, timeout=WORKER_START_TIMEOUT)
+            summary.start_time_s = time.perf_counter() - start
         except BaseException as exc:
             if client is not None:
                 client.close()
