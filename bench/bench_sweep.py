@@ -117,6 +117,33 @@ print(warm_up(load_study(sys.argv[1])))
 """
 
 
+# a fixed amount of pure-Python work, to see how much of 2 cores the machine offers right now
+SPIN = """
+import time
+start = time.perf_counter()
+total = 0
+for i in range(12_000_000):
+    total += i % 7
+print(time.perf_counter() - start)
+"""
+
+
+def parallel_capacity() -> float:
+    """Speed-up of two processes over one on the same fixed work, now (2 on an idle 2-core
+    machine, about 1 when another process keeps one core busy)."""
+
+    def spin(count: int) -> float:
+        start = time.perf_counter()
+        processes = [subprocess.Popen([sys.executable, "-c", SPIN], stdout=subprocess.DEVNULL)
+                     for _ in range(count)]
+        for process in processes:
+            process.wait()
+        return time.perf_counter() - start
+
+    one = spin(1)
+    return 2.0 * one / spin(2)
+
+
 def machine() -> str:
     name = platform.processor() or platform.machine()
     cpuinfo = Path("/proc/cpuinfo")
@@ -159,6 +186,7 @@ def main() -> None:
     args = parser.parse_args()
     workers = str(args.workers)
     runs: dict[str, dict] = {}
+    capacity_before = parallel_capacity()
     with tempfile.TemporaryDirectory(prefix="bench-sweep-") as folder:
         base = Path(folder)
         source = base / "src"
@@ -194,6 +222,7 @@ def main() -> None:
         runs["sequential_cached"] = sequential(shared, "s2")
         runs["sweep_cached"] = sweep(shared, "o3", "auto", loaded=True)
         runs["sweep_cached_warm_up"] = sweep(shared, "o4", "1")
+    capacity_after = parallel_capacity()
     for name, run in runs.items():
         assert set(run["statuses"]) == {"ok"}, (name, run["statuses"])
         assert len(run["statuses"]) == (32 if name.startswith("sequential") else 16), name
@@ -251,6 +280,7 @@ def main() -> None:
         "study": {"cases": 16, "vehicle": "module-a", "base": "edcs",
                   "simulated_s_per_case": args.duration, "workers": args.workers},
         "target_ratio": 0.6,
+        "parallel_capacity_before_after": [capacity_before, capacity_after],
         "figures": figures,
         "runs": runs,
     }
@@ -266,7 +296,9 @@ def main() -> None:
                 line += (f" ({label} the client warm-up {values[f'sweep_{other}_s']:.1f} s, "
                          f"{values[f'ratio_{other}']:.2f})")
         print(line)
-    print(f"  target <= 0.6; written {args.json}")
+    print(f"  target <= 0.6; two processes ran {capacity_before:.2f} and {capacity_after:.2f} "
+          "times as fast as one, before and after (2.0: both cores free); written "
+          f"{args.json}")
 
 
 if __name__ == "__main__":
