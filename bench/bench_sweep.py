@@ -109,6 +109,26 @@ if sys.argv[5] == "1":  # loaded: a running cluster whose workers have each run 
 print(json.dumps(result))
 """
 
+# half of the cases in one plain process (loaded first), started with its twin at one signal:
+# the best two processes can do on this machine right now, without Dask
+HALF = """
+import json, os, sys, time
+from pathlib import Path
+from tramdyn.sweep.run import run_case
+from tramdyn.sweep.study import load_study
+study = load_study(sys.argv[1])
+index, folder = int(sys.argv[2]), Path(sys.argv[3])
+cases = study.expand()[index::2]
+run_case(study.base, cases[0].set_args(), study.metrics)  # imports and kernels loaded
+(folder / f"ready{index}").write_text("")
+while not (folder / "go").exists():
+    time.sleep(0.002)
+start, cpu = time.perf_counter(), time.process_time()
+statuses = [run_case(study.base, case.set_args(), study.metrics)["status"] for case in cases]
+print(json.dumps({"seconds": time.perf_counter() - start, "cpu_seconds": time.process_time() - cpu,
+                  "statuses": statuses}))
+"""
+
 PRIME = """
 import sys
 from tramdyn.sweep.run import warm_up
@@ -185,6 +205,12 @@ def main() -> None:
     parser.add_argument("--json", type=Path, default=ROOT / "bench" / "results" / "sweep.json")
     args = parser.parse_args()
     workers = str(args.workers)
+    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
+                            capture_output=True, text=True).stdout.strip()
+    # edits to the package not yet committed (the copy measured holds them), at the start
+    edited = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "src/tramdyn"],
+                            capture_output=True, text=True).stdout.split("\n")
+    edited = sorted(line[3:] for line in edited if line.strip())
     runs: dict[str, dict] = {}
     capacity_before = parallel_capacity()
     with tempfile.TemporaryDirectory(prefix="bench-sweep-") as folder:
@@ -222,6 +248,19 @@ def main() -> None:
         runs["sequential_cached"] = sequential(shared, "s2")
         runs["sweep_cached"] = sweep(shared, "o3", "auto", loaded=True)
         runs["sweep_cached_warm_up"] = sweep(shared, "o4", "1")
+        signals = base / "signals"
+        signals.mkdir()
+        pair = [subprocess.Popen([sys.executable, "-c", textwrap.dedent(HALF), str(study), str(i),
+                                  str(signals)], stdout=subprocess.PIPE, text=True,
+                                 env=_env(shared, source)) for i in (0, 1)]
+        while not all((signals / f"ready{i}").exists() for i in (0, 1)):
+            time.sleep(0.01)
+        (signals / "go").write_text("")
+        halves = [json.loads(process.communicate()[0].strip().splitlines()[-1])
+                  for process in pair]
+        runs["two_plain_processes_loaded"] = {
+            "halves": halves, "statuses": [s for h in halves for s in h["statuses"]],
+        }
     capacity_after = parallel_capacity()
     for name, run in runs.items():
         assert set(run["statuses"]) == {"ok"}, (name, run["statuses"])
@@ -244,8 +283,12 @@ def main() -> None:
         "loaded": {
             "sequential_s": runs["sequential_cached"]["loaded_seconds"],
             "sweep_s": runs["sweep_cached"]["loaded_seconds"],
+            "two_plain_processes_s": max(
+                h["seconds"] for h in runs["two_plain_processes_loaded"]["halves"]),
         },
     }
+    figures["loaded"]["ratio_two_plain_processes"] = ratio(
+        figures["loaded"]["two_plain_processes_s"], figures["loaded"]["sequential_s"])
     for values in figures.values():
         values["ratio"] = ratio(values["sweep_s"], values["sequential_s"])
         for other in ("no_warm_up", "forced_warm_up"):
@@ -270,11 +313,10 @@ def main() -> None:
     for state in ("cold", "cached"):
         figures[state]["sweep_start_s"] = runs[f"sweep_{state}"]["start_s"]
         figures[state]["sweep_warm_up_s"] = runs[f"sweep_{state}"]["warm_up_s"]
-    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
-                            capture_output=True, text=True).stdout.strip()
     report = {
         "date": time.strftime("%Y-%m-%d %H:%M"),
         "commit": commit or None,
+        "uncommitted_package_files": edited,
         "machine": machine(),
         "python": platform.python_version(),
         "study": {"cases": 16, "vehicle": "module-a", "base": "edcs",
@@ -295,6 +337,10 @@ def main() -> None:
             if f"sweep_{other}_s" in values:
                 line += (f" ({label} the client warm-up {values[f'sweep_{other}_s']:.1f} s, "
                          f"{values[f'ratio_{other}']:.2f})")
+        if "two_plain_processes_s" in values:
+            line += (f" (two plain processes, 8 cases each, no Dask: "
+                     f"{values['two_plain_processes_s']:.1f} s, "
+                     f"{values['ratio_two_plain_processes']:.2f})")
         print(line)
     print(f"  target <= 0.6; two processes ran {capacity_before:.2f} and {capacity_after:.2f} "
           "times as fast as one, before and after (2.0: both cores free); written "

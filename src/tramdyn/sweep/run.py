@@ -98,11 +98,20 @@ def run_case(base: str, set_args: list[str], metric_names: list[str]) -> dict[st
 
 
 def _netcdf_bytes(data) -> bytes:
+    import contextlib
     import tempfile
 
     from tramdyn.sim.results import write_dataset
 
-    with tempfile.TemporaryDirectory(prefix="tramdyn-case-") as folder:
+    # Inside a Dask task xarray guards every variable it writes with a distributed.Lock, one
+    # round trip to the scheduler each (about 60 ms per case of 24 variables, 30 % of the
+    # encoding). The data are in memory and the file is this task's own: a local lock is enough.
+    local_locks = contextlib.nullcontext()
+    with contextlib.suppress(ImportError):
+        import dask
+
+        local_locks = dask.config.set(scheduler="synchronous")
+    with tempfile.TemporaryDirectory(prefix="tramdyn-case-") as folder, local_locks:
         path = Path(folder) / "case.nc"
         write_dataset(data, path)
         return path.read_bytes()
