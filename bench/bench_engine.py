@@ -1,6 +1,9 @@
-"""Benchmark: simulated seconds per wall second of the whole engine (vehicle, contact, RK4).
+"""Benchmark: simulated seconds per wall second of the whole engine (vehicle, contact, integrator).
 
 Run: python bench/bench_engine.py [--duration 10] [--json bench/results/engine.json]
+
+The per-preset table of session 1; the issue-8 benchmark (targets, accuracy, scaling, baseline,
+start-up, memory) is bench/bench_performance.py.
 
 For the `curve` and `tangent` presets on the full tram (tram35) and on one module A
 (module-a), with solid axles and IRW: wall time of the time stepping (compile time and the
@@ -52,7 +55,8 @@ def measure(preset: str, vehicle: str, mode: str, duration: float) -> dict:
         "steps": steps,
         "time_step_ms": 1e3 * data.attrs["time_step_s"],
         "us_per_step": 1e6 * wall / steps,
-        "us_per_rhs": 1e6 * wall / (4 * steps),
+        "us_per_rhs": 1e6 * wall / (data.attrs.get("n_rhs") or 4 * steps),
+        "integrator": data.attrs["integrator"],
         "compile_or_cache_load_s": data.attrs["compile_time_s"],
         "equilibrium_s": data.attrs["setup_time_s"],
         "build_s": build,

@@ -50,9 +50,6 @@ STATUS_TEXT = {
 }
 
 
-#: position of the electric shaft's parameters in the right-hand side's argument tuple
-ARG_ESCS_PARAMS = 27
-
 INTEGRATOR_TEXT = {
     "ros2": "ros2 (Rosenbrock-W, order 2, fixed step, per-axle Jacobian blocks)",
     "ros34pw2": "ros34pw2 (Rosenbrock-W, order 3, fixed step, per-axle Jacobian blocks)",
@@ -314,6 +311,7 @@ class Simulation:
             escs_params = np.zeros(N_ESCS_PARAMS)
             self._edcs_params = None
         self._drive_params = drive_params
+        self._escs_params = escs_params
         # shaft authority per axle: 1 with the electric shaft (escs; edcs starts on)
         self.axle_authority = np.full(na, 1.0 if drive.motors else 0.0)
         self.axle_wheels = np.arange(n_wheels, dtype=np.int64).reshape(na, 2)
@@ -574,7 +572,7 @@ class Simulation:
         flag per wheel at the last update, torque limit of the references [N m])."""
         from tramdyn.drive.escs import E_TORQUE_LIMIT
 
-        limit = float(self._args[ARG_ESCS_PARAMS][E_TORQUE_LIMIT]) if self.drive.motors else 0.0
+        limit = float(self._escs_params[E_TORQUE_LIMIT]) if self.drive.motors else 0.0
         return (
             refresh_every, np.array([refresh_every]), self.axle_authority.copy(),
             np.full(n_wheels, -1.0), limit * (1.0 - 1e-9) if limit > 0.0 else np.inf,
