@@ -316,14 +316,17 @@ def convergence() -> tuple[list[dict], dict]:
     same instants. Returns the table rows and the default-step datasets (for section 6)."""
     rows, curve_runs = [], {}
     for mode in MODES:
-        sim = _simulation("curve", f"drive.mode={mode}")
-        dt = sim.solver.time_step or auto_time_step(sim.speed)
+        # RK4, the reference integrator: the default ros2's accuracy (energies within 0.2 %,
+        # impact peaks damped) is measured against it in docs/performance.md
+        sim = _simulation("curve", f"drive.mode={mode}", "solver.method=rk4")
+        dt = sim.solver.time_step or auto_time_step(sim.speed, "rk4")
         result = {"mode": mode, "dt": dt}
         histories = {}
         for factor in (1.0, 0.5):
             data = _simulation(
                 "curve",
                 f"drive.mode={mode}",
+                "solver.method=rk4",
                 f"solver.time_step={dt * factor}",
                 f"solver.output_rate={1 / dt}",
             ).run()
