@@ -269,6 +269,12 @@ def solve_blocks(blocks, vector):
 
 
 @kernel
+def _on_limit(torque_reference, torque_limit):
+    """1.0 when a wheel's torque reference [N m] is on its limit, else 0.0."""
+    return 1.0 if abs(torque_reference) >= torque_limit else 0.0
+
+
+@kernel
 def _start_of_step(
     t, state, dt, k1, args, diagnostics, counters, edcs_on, edcs, wheel_speed, torque_reference,
     bogie_authority, safety,
@@ -414,15 +420,16 @@ def run_chunk(
             # stability; renewing on going onto it too keeps W's gain from outliving the
             # shaft's (B4 at tare, 0.5 ms: -3.9 % frictional energy without it)
             for w in range(diagnostics.shape[0]):
-                saturated = 1.0 if abs(diagnostics[w, D_TORQUE_REFERENCE]) >= torque_limit else 0.0
-                if saturated != saturated_at_update[w]:
+                if _on_limit(diagnostics[w, D_TORQUE_REFERENCE], torque_limit) != (
+                    saturated_at_update[w]
+                ):
                     refresh = True
             if refresh:
                 for a in range(axle_authority.size):
                     authority_at_update[a] = axle_authority[a]
                 for w in range(diagnostics.shape[0]):
-                    saturated_at_update[w] = (
-                        1.0 if abs(diagnostics[w, D_TORQUE_REFERENCE]) >= torque_limit else 0.0
+                    saturated_at_update[w] = _on_limit(
+                        diagnostics[w, D_TORQUE_REFERENCE], torque_limit
                     )
                 update_blocks(t, state, k1, gamma * dt, args, blocks, counters)
                 since_update[0] = 0
