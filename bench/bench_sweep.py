@@ -12,6 +12,11 @@ sweep also the LocalCluster), in three states of the numba cache:
 * ``loaded``: inside the same processes, a second pass with everything loaded (the sweep on a
   running cluster whose workers have each run a case).
 
+In the cached state it also times the cases as a command-line user runs them without the sweep:
+one ``tramdyn run`` process per case, one after another, each writing its NetCDF file
+(``cli_one_after_another``); every such process pays the imports and the kernel loading again.
+``--skip-cold`` leaves the cold state out (for longer cases, where it only adds compile time).
+
 The ratio sweep / sequential is the figure of issue 9 (target: at most 0.6). Every process runs
 a copy of ``src/tramdyn`` taken at the start (``PYTHONPATH``), so that edits to the tree during
 the run (numba checks source timestamps) cannot turn a filled cache cold halfway. Results go to
@@ -129,6 +134,24 @@ print(json.dumps({"seconds": time.perf_counter() - start, "cpu_seconds": time.pr
                   "statuses": statuses}))
 """
 
+# one `tramdyn run` per case, one after another (the command line without the sweep)
+CLI_LOOP = """
+import json, subprocess, sys, time
+from tramdyn.sweep.study import load_study
+study = load_study(sys.argv[1])
+cases = study.expand()
+start = time.perf_counter()
+codes = []
+for index, case in enumerate(cases):
+    command = [sys.executable, "-c", "import sys; from tramdyn.cli import main; sys.exit(main())",
+               "run", study.base, "--no-progress", "--out", f"{sys.argv[2]}-{index}.nc"]
+    for argument in case.set_args():
+        command += ["--set", argument]
+    codes.append(subprocess.run(command, capture_output=True).returncode)
+print(json.dumps({"seconds": time.perf_counter() - start,
+                  "statuses": ["ok" if code == 0 else f"exit {code}" for code in codes]}))
+"""
+
 PRIME = """
 import sys
 from tramdyn.sweep.run import warm_up
@@ -203,6 +226,7 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=8.0, help="simulated time per case [s]")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--json", type=Path, default=ROOT / "bench" / "results" / "sweep.json")
+    parser.add_argument("--skip-cold", action="store_true", help="leave out the cold state")
     args = parser.parse_args()
     workers = str(args.workers)
     commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
@@ -235,9 +259,10 @@ def main() -> None:
 
         # cold: each measurement with its own empty cache folder; the sweep as run_study
         # decides (cache cold: warm-up in the client) and with the warm-up switched off
-        runs["sequential_cold"] = sequential(cache("seq"), "s1")
-        runs["sweep_cold"] = sweep(cache("sweep"), "o1", "auto")
-        runs["sweep_cold_no_warm_up"] = sweep(cache("sweep-nw"), "o2", "0")
+        if not args.skip_cold:
+            runs["sequential_cold"] = sequential(cache("seq"), "s1")
+            runs["sweep_cold"] = sweep(cache("sweep"), "o1", "auto")
+            runs["sweep_cold_no_warm_up"] = sweep(cache("sweep-nw"), "o2", "0")
         # cached: one folder, filled first by a separate process; the sweep as run_study decides
         # (no warm-up) and with a forced client warm-up
         shared = cache("shared")
@@ -248,6 +273,8 @@ def main() -> None:
         runs["sequential_cached"] = sequential(shared, "s2")
         runs["sweep_cached"] = sweep(shared, "o3", "auto", loaded=True)
         runs["sweep_cached_warm_up"] = sweep(shared, "o4", "1")
+        runs["cli_one_after_another"] = _run(CLI_LOOP, shared, source, str(study),
+                                             str(base / "cli"))
         signals = base / "signals"
         signals.mkdir()
         pair = [subprocess.Popen([sys.executable, "-c", textwrap.dedent(HALF), str(study), str(i),
@@ -265,16 +292,19 @@ def main() -> None:
     for name, run in runs.items():
         assert set(run["statuses"]) == {"ok"}, (name, run["statuses"])
         assert len(run["statuses"]) == (32 if name.startswith("sequential") else 16), name
-
-    def ratio(sweep: float, sequential: float) -> float:
-        return sweep / sequential
-
-    figures = {
+    cold = {} if args.skip_cold else {
         "cold": {
             "sequential_s": runs["sequential_cold"]["seconds"],
             "sweep_s": runs["sweep_cold"]["seconds"],
             "sweep_no_warm_up_s": runs["sweep_cold_no_warm_up"]["seconds"],
         },
+    }
+
+    def ratio(sweep: float, sequential: float) -> float:
+        return sweep / sequential
+
+    figures = {
+        **cold,
         "cached": {
             "sequential_s": runs["sequential_cached"]["seconds"],
             "sweep_s": runs["sweep_cached"]["seconds"],
@@ -287,6 +317,9 @@ def main() -> None:
                 h["seconds"] for h in runs["two_plain_processes_loaded"]["halves"]),
         },
     }
+    figures["cached"]["cli_one_after_another_s"] = runs["cli_one_after_another"]["seconds"]
+    figures["cached"]["ratio_to_cli_one_after_another"] = ratio(
+        figures["cached"]["sweep_s"], figures["cached"]["cli_one_after_another_s"])
     figures["loaded"]["ratio_two_plain_processes"] = ratio(
         figures["loaded"]["two_plain_processes_s"], figures["loaded"]["sequential_s"])
     for values in figures.values():
@@ -310,7 +343,7 @@ def main() -> None:
         "sequential_case_work_s"]
     figures["loaded"]["sweep_cpu_share"] = sum(
         runs["sweep_cached"]["loaded_case_cpu_seconds"]) / figures["loaded"]["sweep_case_work_s"]
-    for state in ("cold", "cached"):
+    for state in [name for name in ("cold", "cached") if name in figures]:
         figures[state]["sweep_start_s"] = runs[f"sweep_{state}"]["start_s"]
         figures[state]["sweep_warm_up_s"] = runs[f"sweep_{state}"]["warm_up_s"]
     report = {
@@ -337,6 +370,9 @@ def main() -> None:
             if f"sweep_{other}_s" in values:
                 line += (f" ({label} the client warm-up {values[f'sweep_{other}_s']:.1f} s, "
                          f"{values[f'ratio_{other}']:.2f})")
+        if "cli_one_after_another_s" in values:
+            line += (f" (one `tramdyn run` per case: {values['cli_one_after_another_s']:.1f} s, "
+                     f"sweep / that {values['ratio_to_cli_one_after_another']:.2f})")
         if "two_plain_processes_s" in values:
             line += (f" (two plain processes, 8 cases each, no Dask: "
                      f"{values['two_plain_processes_s']:.1f} s, "

@@ -46,6 +46,29 @@ def test_static_equilibrium_carries_the_weight(vehicle, load):
     assert np.abs(dstate[6 * nb : 12 * nb]).max() < 2e-2
 
 
+@pytest.mark.parametrize(
+    ("load", "torque", "speed"),
+    [("full", -863.1, 12.649), ("full", 863.1, 12.649), ("tare", -1500.0, 12.649)],
+)
+def test_equilibrium_under_a_driver_torque(load, torque, speed):
+    """With a driver torque the x equations carry the creep forces; the equilibrium holds the
+    first body's x (the mass-weighted x accelerations sum to zero identically, so a common x
+    shift is free). These cases failed with the singular system (2.8e-3 g, 1.1e-3 g)."""
+    sim = simulation(
+        "edcs", "drive.mode=escs", f"vehicle.load={load}", f"speed={speed}",
+        f"drive.driver_torque={torque}",
+    )
+    state = sim.equilibrium()
+    dstate, diagnostics, status = sim.evaluate(state)
+    assert status == 0
+    nb = sim.vehicle.n_bodies
+    assert state[0] == sim.initial_guess()[0]  # body 0's x held at its start value
+    accelerations = dstate[6 * nb : 12 * nb]
+    assert np.abs(accelerations).max() < 1e-3 * GRAVITY
+    # the wheels carry the driver torque through creep: sum of contact torques = motors'
+    np.testing.assert_allclose(diagnostics[:, 6], -diagnostics[:, 8], rtol=1e-3, atol=1.0)
+
+
 def test_left_and_right_curves_mirror_each_other():
     runs = {}
     for direction in ("left", "right"):

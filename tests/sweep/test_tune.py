@@ -81,9 +81,12 @@ def _row(case_id, curve, shaft, **columns):
 
 def test_intervals_take_the_worst_case_of_each_side(tmp_path):
     rows = [
-        _row("tangent1", 0, 1, torque_reference_difference_max_B1=1200.0),
-        _row("tangent2", 0, 1, torque_reference_difference_max_B1=1500.0,
-             torque_reference_difference_max_B2=900.0),
+        # the tangent side is bounded by the sustained difference (the switching signal); the
+        # instantaneous peak is only reported
+        _row("tangent1", 0, 1, torque_reference_difference_max_B1=2500.0,
+             torque_difference_sustained_B1=1200.0),
+        _row("tangent2", 0, 1, torque_reference_difference_max_B1=1700.0,
+             torque_difference_sustained_B1=1500.0, torque_difference_sustained_B2=900.0),
         _row("curve1", 1, 1, torque_difference_sustained_B1=4100.0,
              torque_difference_sustained_B2=4050.0),
         _row("curve2", 1, 1, torque_difference_sustained_B1=3900.0),
@@ -96,6 +99,7 @@ def test_intervals_take_the_worst_case_of_each_side(tmp_path):
     ]
     tuning = margins_from_rows(rows)
     assert (tuning.torque.low, tuning.torque.low_case) == (1500.0, "tangent2")
+    assert tuning.tangent_peak == ("tangent1", 2500.0)
     assert (tuning.torque.high, tuning.torque.high_case) == (3900.0, "curve2")
     assert tuning.torque.admissible
     assert not tuning.torque.contains(4000.0)
@@ -104,7 +108,8 @@ def test_intervals_take_the_worst_case_of_each_side(tmp_path):
     assert tuning.speed.contains(0.05)
     assert tuning.n_rows == 7
     empty = margins_from_rows([_row("c", 1, 1, torque_difference_sustained_B1=100.0),
-                               _row("t", 0, 1, torque_reference_difference_max_B1=200.0)])
+                               _row("t", 0, 1, torque_difference_sustained_B1=200.0)])
     assert not empty.torque.admissible
+    assert empty.tangent_peak[0] is None
     plot_tuning(tuning, tmp_path / "margins.png")
     assert (tmp_path / "margins.png").stat().st_size > 1000

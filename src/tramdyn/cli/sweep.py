@@ -103,6 +103,12 @@ def tune_edcs_command(
             f"lower bound from case {interval.low_case}, upper from case {interval.high_case}; "
             f"{verdict} the paper's {paper:g} {unit}"
         )
+    peak_case, peak = tuning.tangent_peak
+    if peak_case is not None:
+        console.print(
+            f"largest instantaneous tangent torque difference: {peak:.4g} N m (case {peak_case}); "
+            "a threshold above it keeps a margin against single excursions"
+        )
     console.print(f"{tuning.n_rows} cases used; table {Path(out) / 'results.parquet'}")
     if plot is not None:
         plot_tuning(tuning, plot)

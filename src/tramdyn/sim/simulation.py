@@ -26,6 +26,7 @@ from tramdyn.drive.dcs import AXLE_STATES, WHEEL_STATES, DriveLayout
 from tramdyn.errors import ComputationError, InputError
 from tramdyn.io import atomic_path
 from tramdyn.sim.integrate import (
+    C_FACTOR_FAILURES,
     C_JACOBIANS,
     C_RHS,
     METHOD_RK4,
@@ -41,7 +42,7 @@ from tramdyn.sim.integrate import (
 from tramdyn.sim.rhs import N_DIAG, rhs, work_array
 from tramdyn.track.irregularity import Irregularity
 from tramdyn.track.layout import TrackLayout
-from tramdyn.vehicle.model import AXLE_IRW, BODY_AXLE, DOF_PITCH, VehicleModel
+from tramdyn.vehicle.model import AXLE_IRW, BODY_AXLE, DOF_PITCH, DOF_X, VehicleModel
 
 STATUS_TEXT = {
     1: "diverged (NaN or infinite state)",
@@ -395,15 +396,23 @@ class Simulation:
     def equilibrium(self, fixed: dict[int, float] | None = None) -> np.ndarray:
         """Static equilibrium at the start position and speed (velocities zero, free rolling).
 
-        Unknowns: every body coordinate except the axles' pitch and the coordinates in
-        ``fixed`` (state index -> value, e.g. an imposed lateral offset), and the wheel spins
+        Unknowns: every body coordinate except the axles' pitch, the first body's x (the
+        vehicle's position, see below) and the coordinates in ``fixed`` (state index -> value,
+        e.g. an imposed lateral offset), and the wheel spins
         (free rolling: zero spin acceleration). Solved with scipy's hybrid Powell method on the
         accelerations the right-hand side returns.
         """
         vehicle = self.vehicle
         nb = vehicle.n_bodies
         state0 = self.initial_guess()
-        fixed = fixed or {}
+        fixed = dict(fixed or {})
+        # The bodies' x are measured in a frame that moves with the vehicle's acceleration, so
+        # their mass-weighted x accelerations sum to zero identically: one x equation is
+        # redundant and a common x shift of the whole vehicle is free. Body 0's x is held (at
+        # its start value) and its equation dropped, which makes the system square and regular.
+        # Without it hybr stalled on the singular Jacobian once the driver torque loads the x
+        # equations (tram35, full load, braking 863 N m at 12.6 m/s: residual 2.8e-3 g).
+        fixed.setdefault(DOF_X, float(state0[DOF_X]))
         for index, value in fixed.items():
             state0[index] = value
         free = [
@@ -433,9 +442,20 @@ class Simulation:
                 x0[free.index(6 * b + 2)] = -0.08
         solution = root(residual, x0, method="hybr", options={"xtol": 1e-11, "maxfev": 20000})
         worst = float(np.max(np.abs(residual(solution.x))))
-        if worst > 1e-6:
-            solution = root(residual, solution.x, method="lm", options={"xtol": 1e-13})
-            worst = float(np.max(np.abs(residual(solution.x))))
+        # Fall-backs, the best result kept: Levenberg-Marquardt from hybr's end point, and
+        # only if that is still not accepted (below) from the first guess (hybr can end where
+        # lm cannot leave: tram35 tare, braking 1500 N m at 12.6 m/s, 1.1e-3 g from hybr's
+        # point, 2.7e-4 g from the first guess).
+        for start, needed in (("hybr", 1e-6), ("first guess", 1e-3)):
+            if worst <= needed:
+                break
+            trial = root(
+                residual, solution.x if start == "hybr" else x0, method="lm",
+                options={"xtol": 1e-13},
+            )
+            trial_worst = float(np.max(np.abs(residual(trial.x))))
+            if trial_worst < worst:
+                solution, worst = trial, trial_worst
         # The contact tables are interpolated bilinearly, so the residual is smooth only down
         # to ~1e-5 g; 1e-3 g (about 10 N on an axle carrying 28 kN per wheel) starts the run
         # with no visible transient.
@@ -554,6 +574,7 @@ class Simulation:
             "time_step_s": dt,
             "n_rhs": int(counters[C_RHS]),
             "n_jacobians": int(counters[C_JACOBIANS]),
+            "n_singular_blocks": int(counters[C_FACTOR_FAILURES]),
             "integrator": INTEGRATOR_TEXT[self.solver.method],
             "output_rate_hz": 1.0 / (record_every * dt),
             "speed": self.speed,

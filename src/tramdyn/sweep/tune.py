@@ -3,10 +3,15 @@
 Two thresholds decide when the electric shaft of a bogie switches (drive set drive-hub-motor):
 
 * off at curve entry, when the trailing-axle reference-torque difference stays above the torque
-  threshold for the hold time. With the shaft on (``drive.mode: escs``), the threshold must be
-  above the largest difference seen on tangent track with irregularity (else the shaft drops
-  out on straight track) and below the smallest sustained difference of any curve case (else
-  the shaft stays on in that curve): admissible interval (max tangent, min curve).
+  threshold for the hold time (0.5 s). With the shaft on (``drive.mode: escs``), the threshold
+  must be above the largest sustained (0.5 s) difference of any tangent case with irregularity
+  (else the shaft drops out on straight track) and below the smallest sustained difference of
+  any curve case (else the shaft stays on in that curve): admissible interval (max tangent
+  sustained, min curve sustained). Both sides use the switching rule's own signal. The largest
+  instantaneous tangent difference is reported beside it (``tangent_peak``): a threshold above
+  it also keeps a margin against any single excursion, which the paper's wording ("much higher
+  than the torque difference ... on a tangent track section with certain irregularity") asks
+  of its choice, but the logic does not need.
 * on after curve exit, when the moving average of the trailing-axle wheel-speed difference
   falls below the speed threshold. With the shaft off (``drive.mode: irw``), the threshold must
   be above the lowest average reached on the tangent after the curve (else the shaft never
@@ -67,6 +72,9 @@ class EdcsTuning:
     speed: Interval  # [rad/s]
     n_rows: int
     summary: SweepSummary | None = None
+    #: (case id, value [N m]) of the largest instantaneous trailing-axle torque difference of
+    #: any tangent case with the shaft on; (None, NaN) when the study has none
+    tangent_peak: tuple[str | None, float] = (None, math.nan)
 
 
 def _columns(row: dict, prefix: str) -> list[float]:
@@ -83,14 +91,16 @@ def _interval(lower: list[tuple[str, float]], upper: list[tuple[str, float]]) ->
 def margins_from_rows(rows: list[dict[str, Any]]) -> EdcsTuning:
     """Both admissible intervals from the rows of a results table (ok rows only)."""
     torque_lower, torque_upper, speed_lower, speed_upper = [], [], [], []
+    tangent_peaks: list[tuple[str, float]] = []
     usable = [r for r in rows if r.get("status") == "ok" and r.get("curve_run") is not None]
     for row in usable:
         case_id = row["case_id"]
         curve = row["curve_run"] == 1.0
         shaft = row.get("shaft_active_fraction")
         if shaft == 1.0 and not curve:
+            torque_lower += [(case_id, v) for v in _columns(row, "torque_difference_sustained_")]
             maxima = _columns(row, "torque_reference_difference_max_")
-            torque_lower += [(case_id, v) for v in maxima]
+            tangent_peaks += [(case_id, v) for v in maxima]
         elif shaft == 1.0 and curve:
             torque_upper += [(case_id, v) for v in _columns(row, "torque_difference_sustained_")]
         elif shaft == 0.0 and curve:
@@ -102,6 +112,8 @@ def margins_from_rows(rows: list[dict[str, Any]]) -> EdcsTuning:
         torque=_interval(torque_lower, torque_upper),
         speed=_interval(speed_lower, speed_upper),
         n_rows=len(usable),
+        tangent_peak=max(tangent_peaks, key=lambda item: item[1]) if tangent_peaks
+        else (None, math.nan),
     )
 
 
@@ -129,7 +141,7 @@ def plot_tuning(tuning: EdcsTuning, path: str | Path) -> None:
     figure, axes = plt.subplots(1, 2, figsize=(10, 4))
     panels = (
         (axes[0], tuning.torque, PAPER_TORQUE_THRESHOLD, "torque difference [N m]",
-         "tangent max (shaft on)", "curve sustained (shaft on)"),
+         "tangent sustained (shaft on)", "curve sustained (shaft on)"),
         (axes[1], tuning.speed, PAPER_SPEED_THRESHOLD, "speed difference average [rad/s]",
          "after exit (shaft off)", "in curve (shaft off)"),
     )
@@ -145,6 +157,9 @@ def plot_tuning(tuning: EdcsTuning, path: str | Path) -> None:
             high = interval.high if not math.isnan(interval.high) else axis.get_ylim()[1]
             axis.axhspan(low, high, color="tab:green", alpha=0.15, label="admissible")
         axis.axhline(paper, color="k", linestyle="--", label=f"paper {paper:g}")
+        if interval is tuning.torque and not math.isnan(tuning.tangent_peak[1]):
+            axis.axhline(tuning.tangent_peak[1], color="tab:gray", linestyle=":",
+                         label="tangent instantaneous max")
         axis.set_xlabel("case")
         axis.set_ylabel(label)
         axis.legend(fontsize=8)
