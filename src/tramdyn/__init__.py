@@ -11,18 +11,25 @@ from pathlib import Path
 
 __version__ = "0.1.0"
 
+#: sub-packages outside the compiled engine: no module with numba code imports them (checked by
+#: tests/test_numba_cache_scope.py), so their source cannot change a compiled kernel and is left
+#: out of the cache digest; editing the CLI, a study or a plot then needs no 35 s recompile
+NOT_COMPILED_PACKAGES = ("analysis", "cli", "scenarios", "sweep")
+
 
 def _numba_cache_dir() -> Path:
     """A numba cache folder keyed by the package's source.
 
     numba's own cache checks the timestamp of the file that holds a compiled function, not of the
     functions it calls in other modules, so after an edit (or an upgrade) a cached caller could
-    keep running an old callee. One folder per source digest makes every change recompile; the
-    digest of ~100 files costs a few milliseconds at import.
+    keep running an old callee. One folder per digest of the engine's source makes every change
+    of it recompile; the digest of ~70 files costs a few milliseconds at import.
     """
     digest = hashlib.sha256(__version__.encode())
     root = Path(__file__).resolve().parent
     for path in sorted(root.rglob("*.py")):
+        if path.relative_to(root).parts[0] in NOT_COMPILED_PACKAGES:
+            continue
         digest.update(path.relative_to(root).as_posix().encode())
         digest.update(path.read_bytes())
     base = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "tramdyn" / "numba"
