@@ -12,6 +12,11 @@ sweep also the LocalCluster), in three states of the numba cache:
 * ``loaded``: inside the same processes, a second pass with everything loaded (the sweep on a
   running cluster whose workers have each run a case).
 
+``served``: a fresh ``tramdyn sweep --scheduler`` process against a cluster already running on
+this machine (``dask scheduler`` and ``dask worker --nworkers 2 --nthreads 1 --preload
+tramdyn.sweep.preload``, started and loaded before the clock starts), as a user who keeps a
+cluster up for many studies has it; compared with the cached sequential process.
+
 In the cached state it also times the cases as a command-line user runs them without the sweep:
 one ``tramdyn run`` process per case, one after another, each writing its NetCDF file
 (``cli_one_after_another``); every such process pays the imports and the kernel loading again.
@@ -221,6 +226,53 @@ def _run(code: str, cache: Path, source: Path, *args: str) -> dict:
     return result
 
 
+def served(cache: Path, source: Path, study: Path, base: Path, workers: int) -> dict:
+    """A fresh `tramdyn sweep --scheduler` process against a running, preloaded local cluster."""
+    env = _env(cache, source)
+    scheduler_file = base / "scheduler.json"
+    bin_dir = Path(sys.executable).parent
+    scheduler = subprocess.Popen(
+        [str(bin_dir / "dask"), "scheduler", "--scheduler-file", str(scheduler_file),
+         "--no-dashboard", "--host", "127.0.0.1"],
+        env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    )
+    worker = None
+    try:
+        while not scheduler_file.exists():
+            time.sleep(0.05)
+        time.sleep(0.2)  # the file is written whole before the scheduler listens; be safe
+        address = json.loads(scheduler_file.read_text())["address"]
+        worker = subprocess.Popen(
+            [str(bin_dir / "dask"), "worker", address, "--nworkers", str(workers), "--nthreads",
+             "1", "--no-dashboard", "--preload", "tramdyn.sweep.preload"],
+            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        )
+        wait = (
+            "import sys; from distributed import Client; "
+            f"Client(sys.argv[1], timeout='60s').wait_for_workers({workers}, timeout=300)"
+        )
+        subprocess.run([sys.executable, "-c", wait, address], env=env, check=True)
+        start = time.perf_counter()
+        process = subprocess.run(
+            [sys.executable, "-c", "import sys; from tramdyn.cli import main; sys.exit(main())",
+             "sweep", str(study), "--out", str(base / "served"), "--scheduler", address,
+             "--no-progress"],
+            env=env, capture_output=True, text=True,
+        )
+        seconds = time.perf_counter() - start
+    finally:
+        for process_ in (worker, scheduler):
+            if process_ is not None:
+                process_.terminate()
+                process_.wait(timeout=60)
+    import pyarrow.parquet as pq
+
+    rows = pq.read_table(base / "served" / "results.parquet").to_pylist()
+    return {"seconds": seconds, "exit_code": process.returncode,
+            "statuses": [row["status"] for row in rows],
+            "case_seconds": [row["wall_time_s"] for row in rows]}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=8.0, help="simulated time per case [s]")
@@ -275,6 +327,7 @@ def main() -> None:
         runs["sweep_cached_warm_up"] = sweep(shared, "o4", "1")
         runs["cli_one_after_another"] = _run(CLI_LOOP, shared, source, str(study),
                                              str(base / "cli"))
+        runs["sweep_served"] = served(shared, source, study, base, args.workers)
         signals = base / "signals"
         signals.mkdir()
         pair = [subprocess.Popen([sys.executable, "-c", textwrap.dedent(HALF), str(study), str(i),
@@ -316,6 +369,10 @@ def main() -> None:
             "two_plain_processes_s": max(
                 h["seconds"] for h in runs["two_plain_processes_loaded"]["halves"]),
         },
+    }
+    figures["served"] = {
+        "sequential_s": runs["sequential_cached"]["seconds"],
+        "sweep_s": runs["sweep_served"]["seconds"],
     }
     figures["cached"]["cli_one_after_another_s"] = runs["cli_one_after_another"]["seconds"]
     figures["cached"]["ratio_to_cli_one_after_another"] = ratio(

@@ -113,3 +113,6 @@ def test_intervals_take_the_worst_case_of_each_side(tmp_path):
     assert empty.tangent_peak[0] is None
     plot_tuning(tuning, tmp_path / "margins.png")
     assert (tmp_path / "margins.png").stat().st_size > 1000
+    # a study with only one kind of case: the other panel says so instead of drawing a band
+    plot_tuning(empty, tmp_path / "entrance-only.png")
+    assert (tmp_path / "entrance-only.png").stat().st_size > 1000

@@ -146,6 +146,14 @@ def plot_tuning(tuning: EdcsTuning, path: str | Path) -> None:
          "after exit (shaft off)", "in curve (shaft off)"),
     )
     for axis, interval, paper, label, lower_label, upper_label in panels:
+        if not interval.lower_values and not interval.upper_values:
+            # no band where nothing bounds the threshold (an entrance study has no exit cases)
+            axis.text(0.5, 0.5, "no case of this study bounds it", ha="center", va="center",
+                      transform=axis.transAxes)
+            axis.set_ylabel(label)
+            axis.set_xticks([])
+            axis.set_yticks([])
+            continue
         for values, marker, text in (
             (interval.lower_values, "v", lower_label),
             (interval.upper_values, "^", upper_label),
