@@ -10,11 +10,12 @@ axle first sees curvature and leaves when its trailing axle last sees it. Wheels
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
-from tramdyn.sim.results import bogie_energy
+if TYPE_CHECKING:  # the module is imported by study clients that never hold a Dataset
+    import xarray as xr
 
 CURVATURE_TOLERANCE = 1e-9  # [1/m] below this the track counts as tangent
 
@@ -46,6 +47,8 @@ def _outer_side(data: xr.Dataset) -> str:
 
 def frictional_energy(data: xr.Dataset) -> dict[str, float]:
     """Frictional energy [J] dissipated at the wheels of each bogie."""
+    from tramdyn.sim.results import bogie_energy
+
     return {f"frictional_energy_{b}": e for b, e in bogie_energy(data).items()}
 
 
