@@ -186,3 +186,26 @@ def test_variable_speed_follows_the_wheel_torques():
     expected = (4 * torque / r - resistance) / (vehicle.total_mass + inertia / r**2)
     measured = np.gradient(speed, t)[late]
     np.testing.assert_allclose(measured, expected, rtol=0.02)
+
+
+def test_a_stale_jacobian_blow_up_is_rechecked_not_reported():
+    """From this start state (an equilibrium of the ill-posed solver, see the data file) ros2 at
+    0.5 ms blew up at 3.03 s: a W older than the state let a braked IRW wheel's spin mode grow,
+    and the run stopped as a derailment. The re-check integrates the failed stretch again with W
+    renewed at every step; the run then completes and agrees with rk4 from the same start."""
+    from pathlib import Path
+
+    start = np.loadtxt(Path(__file__).parents[1] / "data" / "stale_w_start.txt")
+    overrides = (
+        "drive.mode=irw", "track.irregularity.level=none", "track.curve.radius=100",
+        "speed=8.944", "duration=4", "vehicle.load=full", "drive.driver_torque=-863.1",
+    )
+    runs = {}
+    for method in ("ros2", "rk4"):
+        sim = simulation("edcs", *overrides, f"solver.method={method}")
+        runs[method] = sim.run(initial_state=start)
+        assert runs[method].attrs["status"] == "ok", method
+    assert runs["ros2"].attrs["n_rechecks"] >= 1  # it did fail once and was re-checked
+    assert runs["rk4"].attrs["n_rechecks"] == 0
+    for bogie, energy in results.bogie_energy(runs["rk4"]).items():
+        assert results.bogie_energy(runs["ros2"])[bogie] == pytest.approx(energy, rel=0.01)

@@ -152,6 +152,7 @@ def build_dataset(
         "n_rhs": int(meta.get("n_rhs", 0)),
         "n_jacobians": int(meta.get("n_jacobians", 0)),
         "n_singular_blocks": int(meta.get("n_singular_blocks", 0)),
+        "n_rechecks": int(meta.get("n_rechecks", 0)),
         "time_step_s": float(meta["time_step_s"]),
         "integrator": meta["integrator"],
         "output_rate_hz": float(meta["output_rate_hz"]),

@@ -534,24 +534,61 @@ class Simulation:
         record_index = 0
         status = 0
         chunk = max(1, int(round(self.solver.chunk / dt)))
+        # Re-check of a failed Rosenbrock-W stretch. A W older than the state can miss a
+        # stiffness that has grown since (a braked independent wheel leaving creep saturation):
+        # that mode then grows step by step and the run "derails" within some tens of steps
+        # (tram35, R 100 m, full load, braking, shaft off, from a start state shifted by 5 mm: a
+        # spin went 26.8 -> 36.7 rad/s in 20 ms). So a failure is not reported at once: the
+        # integrator's state at the start of the chunk before is restored and those steps are
+        # integrated again with W renewed at every step (the method's L-stability then holds),
+        # up to a chunk past the failure. Only a failure inside such a re-check is reported.
+        mutable = [state, bogie_authority, safety[2]] + [
+            item for item in edcs if isinstance(item, np.ndarray)
+        ]
+        checkpoints: list[tuple] = []
+        every_step = (1,) + tuple(jacobian[1:])  # the same arrays, W renewed at every step
+        recheck_until = -1
+        n_rechecks = 0
         wall_start = time.perf_counter()
         interrupted = False
         while steps_done < n_steps:
+            rechecking = steps_done < recheck_until
+            if rosenbrock and not rechecking:
+                checkpoints = [
+                    *checkpoints[-1:],
+                    (t, steps_done, record_index, [item.copy() for item in mutable]),
+                ]
             todo = min(chunk, n_steps - steps_done)
+            if rechecking:
+                todo = min(todo, recheck_until - steps_done)
             try:
                 t, steps_done, record_index, status = run_chunk(
                     method, t, state, dt, todo, record_every, steps_done, record_index, record_time,
                     record_state, record_diag, record_authority, self._args, k1, k2, k3, k4, stage,
                     diagnostics, edcs_on, edcs, self.wheel_speed, self.torque_reference,
-                    bogie_authority, safety, blocks, jacobian, tableau, counters,
+                    bogie_authority, safety, blocks, every_step if rechecking else jacobian,
+                    tableau, counters,
                 )
                 if progress is not None:
                     progress(t, self.duration)
             except KeyboardInterrupt:  # Ctrl-C or SIGTERM (the CLI turns it into this)
                 interrupted = True
                 break
+            if status != 0 and rosenbrock and not rechecking and checkpoints:
+                failed_at = steps_done
+                t, steps_done, record_index, saved = checkpoints[0]
+                for item, copy in zip(mutable, saved, strict=True):
+                    item[...] = copy
+                jacobian[1][0] = jacobian[0]  # renew W at the first step
+                recheck_until = failed_at + chunk
+                checkpoints = []
+                n_rechecks += 1
+                status = 0
+                continue
             if status != 0:
                 break
+            if rechecking and steps_done >= recheck_until:
+                jacobian[1][0] = jacobian[0]  # back to the usual interval from a fresh W
         if status == 0 and not interrupted and record_index < n_records:
             # the final state
             _, diag, status = self.evaluate(state, t)
@@ -575,6 +612,7 @@ class Simulation:
             "n_rhs": int(counters[C_RHS]),
             "n_jacobians": int(counters[C_JACOBIANS]),
             "n_singular_blocks": int(counters[C_FACTOR_FAILURES]),
+            "n_rechecks": n_rechecks,
             "integrator": INTEGRATOR_TEXT[self.solver.method],
             "output_rate_hz": 1.0 / (record_every * dt),
             "speed": self.speed,
