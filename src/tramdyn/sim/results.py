@@ -176,7 +176,14 @@ def bogie_energy(data: xr.Dataset) -> dict[str, float]:
     return out
 
 
+#: The writer: netCDF4 (the C library) writes a run's 24 variables in 28 ms where h5netcdf
+#: takes 200 ms (module-a, 8 s at 200 Hz; its cost is the per-variable dimension-scale
+#: bookkeeping through h5py, not the data). The files are NetCDF-4/HDF5 either way and read
+#: back identical with h5netcdf (tests/sim/test_results_file.py).
+WRITE_ENGINE = "netcdf4"
+
+
 def write_dataset(data: xr.Dataset, path: str | Path) -> None:
-    """Write NetCDF (h5netcdf) atomically."""
+    """Write NetCDF-4 atomically (temporary file, then rename)."""
     with atomic_path(path) as tmp:
-        data.to_netcdf(tmp, engine="h5netcdf")
+        data.to_netcdf(tmp, engine=WRITE_ENGINE)
