@@ -104,8 +104,9 @@ def _netcdf_bytes(data) -> bytes:
     from tramdyn.sim.results import write_dataset
 
     # Inside a Dask task xarray guards every variable it writes with a distributed.Lock, one
-    # round trip to the scheduler each (about 60 ms per case of 24 variables, 30 % of the
-    # encoding). The data are in memory and the file is this task's own: a local lock is enough.
+    # round trip to the scheduler each (about 60 ms per case of 24 variables, twice the whole
+    # netCDF4 encoding). The data are in memory and the file is this task's own: a local lock
+    # is enough.
     local_locks = contextlib.nullcontext()
     with contextlib.suppress(ImportError):
         import dask
