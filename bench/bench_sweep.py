@@ -261,10 +261,10 @@ def served(cache: Path, source: Path, study: Path, base: Path, workers: int) -> 
         )
         seconds = time.perf_counter() - start
     finally:
-        for process_ in (worker, scheduler):
-            if process_ is not None:
-                process_.terminate()
-                process_.wait(timeout=60)
+        for server in (worker, scheduler):
+            if server is not None:
+                server.terminate()
+                server.wait(timeout=60)
     import pyarrow.parquet as pq
 
     rows = pq.read_table(base / "served" / "results.parquet").to_pylist()
