@@ -272,3 +272,27 @@ def test_the_module_vehicle_needs_the_same_wheel_torques_as_the_tram():
         assert _torque_for_deceleration("module-a", load) == pytest.approx(
             _torque_for_deceleration("tram35", load), abs=0.1
         )
+
+
+def test_the_documented_torque_limit_study_loads_and_validates():
+    """docs/studies/torque-limit.yaml (docs/sweep.md, Results): 3 curves x 3 limits, and every
+    case's overrides pass the scenario schema (a drive-set override it could not apply would
+    be an InputError here, not a failed row later)."""
+    from pathlib import Path
+
+    from tramdyn.scenarios.schema import load_scenario
+
+    study = load_study(Path(__file__).parents[2] / "docs" / "studies" / "torque-limit.yaml")
+    cases = study.expand()
+    assert len(cases) == 9
+    limits = {c.overrides["drive.overrides"]["motor.torque_limit"] for c in cases}
+    assert limits == {2050.0, 3000.0, 4000.0}
+    from tramdyn.drive.escs import E_TORQUE_LIMIT
+    from tramdyn.scenarios.build import build_simulation
+
+    for case in cases:
+        spec = load_scenario(study.base, case.set_args())
+        if case.overrides["track.curve.radius"] == 50:  # one curve: the limit reaches the ESCS
+            sim = build_simulation(spec)
+            limit = case.overrides["drive.overrides"]["motor.torque_limit"]
+            assert sim._escs_params[E_TORQUE_LIMIT] == limit

@@ -116,3 +116,28 @@ def test_intervals_take_the_worst_case_of_each_side(tmp_path):
     # a study with only one kind of case: the other panel says so instead of drawing a band
     plot_tuning(empty, tmp_path / "entrance-only.png")
     assert (tmp_path / "entrance-only.png").stat().st_size > 1000
+
+
+def test_intervals_per_bogie_show_which_bogie_sets_a_bound():
+    from tramdyn.sweep.tune import bogies_of
+
+    rows = [
+        _row("tangent", 0, 1, torque_difference_sustained_B1=1000.0,
+             torque_difference_sustained_B2=1100.0, torque_difference_sustained_B10=50.0),
+        # the end bogie B2 sustains less in the curve (adhesion-limited): it sets the upper bound
+        _row("curve", 1, 1, torque_difference_sustained_B1=4100.0,
+             torque_difference_sustained_B2=2300.0, torque_difference_sustained_B10=4100.0),
+        _row("exit", 1, 0, speed_difference_average_curve_B1=0.3,
+             speed_difference_average_after_exit_B1=0.02),
+    ]
+    assert bogies_of(rows) == ["B1", "B2", "B10"]
+    every = margins_from_rows(rows)
+    assert (every.torque.low, every.torque.high) == (1100.0, 2300.0)
+    first = margins_from_rows(rows, "B1")
+    assert (first.torque.low, first.torque.high) == (1000.0, 4100.0)
+    assert first.torque.contains(4000.0) and not every.torque.contains(4000.0)
+    assert (first.speed.low, first.speed.high) == (0.02, 0.3)
+    second = margins_from_rows(rows, "B2")
+    assert (second.torque.low, second.torque.high) == (1100.0, 2300.0)
+    assert not second.speed.lower_values  # B2 has no exit columns
+    assert margins_from_rows(rows, "B10").torque.low == 50.0  # B1 does not match B10

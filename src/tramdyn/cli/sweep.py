@@ -75,10 +75,13 @@ def tune_edcs_command(
 ) -> None:
     """Admissible EDCS thresholds from the worst cases of a study (paper, section 4.3)."""
     from tramdyn.errors import InputError
+    from tramdyn.sweep.run import read_results
     from tramdyn.sweep.study import load_study
     from tramdyn.sweep.tune import (
         PAPER_SPEED_THRESHOLD,
         PAPER_TORQUE_THRESHOLD,
+        bogies_of,
+        margins_from_rows,
         plot_tuning,
         tune_edcs,
     )
@@ -103,6 +106,18 @@ def tune_edcs_command(
             f"lower bound from case {interval.low_case}, upper from case {interval.high_case}; "
             f"{verdict} the paper's {paper:g} {unit}"
         )
+    rows = read_results(out)
+    bogies = bogies_of(rows)
+    if len(bogies) > 1:  # which bogie sets each bound
+        for bogie in bogies:
+            one = margins_from_rows(rows, bogie)
+            parts = []
+            for name, interval, unit in (("torque", one.torque, "N m"),
+                                         ("speed", one.speed, "rad/s")):
+                if interval.lower_values or interval.upper_values:
+                    parts.append(f"{name} ({interval.low:.4g}, {interval.high:.4g}) {unit}")
+            if parts:
+                console.print(f"  {bogie} alone: " + ", ".join(parts))
     peak_case, peak = tuning.tangent_peak
     if peak_case is not None:
         console.print(

@@ -77,9 +77,25 @@ class EdcsTuning:
     tangent_peak: tuple[str | None, float] = (None, math.nan)
 
 
-def _columns(row: dict, prefix: str) -> list[float]:
-    values = [v for k, v in row.items() if k.startswith(prefix) and v is not None]
+def _columns(row: dict, prefix: str, bogie: str | None = None) -> list[float]:
+    """The finite values of the per-bogie columns ``<prefix><bogie>`` (every bogie: None)."""
+    values = [
+        v for k, v in row.items()
+        if k.startswith(prefix) and (bogie is None or k == prefix + bogie) and v is not None
+    ]
     return [float(v) for v in values if not math.isnan(float(v))]
+
+
+def bogies_of(rows: list[dict[str, Any]]) -> list[str]:
+    """The bogies (``B1``, ...) that the tuning columns of ``rows`` name, in order."""
+    names = {
+        key[len(prefix):]
+        for row in rows
+        for key in row
+        for prefix in ("torque_difference_sustained_", "speed_difference_average_curve_")
+        if key.startswith(prefix)
+    }
+    return sorted(names, key=lambda name: (len(name), name))
 
 
 def _interval(lower: list[tuple[str, float]], upper: list[tuple[str, float]]) -> Interval:
@@ -88,8 +104,10 @@ def _interval(lower: list[tuple[str, float]], upper: list[tuple[str, float]]) ->
     return Interval(low, high, low_case, high_case, lower, upper)
 
 
-def margins_from_rows(rows: list[dict[str, Any]]) -> EdcsTuning:
-    """Both admissible intervals from the rows of a results table (ok rows only)."""
+def margins_from_rows(rows: list[dict[str, Any]], bogie: str | None = None) -> EdcsTuning:
+    """Both admissible intervals from the rows of a results table (ok rows only), over every
+    bogie or, with ``bogie`` (``B1``, ...), over that bogie's columns only (which bogie sets a
+    bound: the end bogies carry less and may be limited by adhesion)."""
     torque_lower, torque_upper, speed_lower, speed_upper = [], [], [], []
     tangent_peaks: list[tuple[str, float]] = []
     usable = [r for r in rows if r.get("status") == "ok" and r.get("curve_run") is not None]
@@ -98,16 +116,23 @@ def margins_from_rows(rows: list[dict[str, Any]]) -> EdcsTuning:
         curve = row["curve_run"] == 1.0
         shaft = row.get("shaft_active_fraction")
         if shaft == 1.0 and not curve:
-            torque_lower += [(case_id, v) for v in _columns(row, "torque_difference_sustained_")]
-            maxima = _columns(row, "torque_reference_difference_max_")
+            torque_lower += [
+                (case_id, v) for v in _columns(row, "torque_difference_sustained_", bogie)
+            ]
+            maxima = _columns(row, "torque_reference_difference_max_", bogie)
             tangent_peaks += [(case_id, v) for v in maxima]
         elif shaft == 1.0 and curve:
-            torque_upper += [(case_id, v) for v in _columns(row, "torque_difference_sustained_")]
+            torque_upper += [
+                (case_id, v) for v in _columns(row, "torque_difference_sustained_", bogie)
+            ]
         elif shaft == 0.0 and curve:
             speed_lower += [
-                (case_id, v) for v in _columns(row, "speed_difference_average_after_exit_")
+                (case_id, v)
+                for v in _columns(row, "speed_difference_average_after_exit_", bogie)
             ]
-            speed_upper += [(case_id, v) for v in _columns(row, "speed_difference_average_curve_")]
+            speed_upper += [
+                (case_id, v) for v in _columns(row, "speed_difference_average_curve_", bogie)
+            ]
     return EdcsTuning(
         torque=_interval(torque_lower, torque_upper),
         speed=_interval(speed_lower, speed_upper),
