@@ -140,4 +140,5 @@ def test_intervals_per_bogie_show_which_bogie_sets_a_bound():
     second = margins_from_rows(rows, "B2")
     assert (second.torque.low, second.torque.high) == (1100.0, 2300.0)
     assert not second.speed.lower_values  # B2 has no exit columns
+    assert second.torque.bounded and not second.speed.bounded
     assert margins_from_rows(rows, "B10").torque.low == 50.0  # B1 does not match B10

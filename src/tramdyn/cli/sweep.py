@@ -75,13 +75,10 @@ def tune_edcs_command(
 ) -> None:
     """Admissible EDCS thresholds from the worst cases of a study (paper, section 4.3)."""
     from tramdyn.errors import InputError
-    from tramdyn.sweep.run import read_results
     from tramdyn.sweep.study import load_study
     from tramdyn.sweep.tune import (
         PAPER_SPEED_THRESHOLD,
         PAPER_TORQUE_THRESHOLD,
-        bogies_of,
-        margins_from_rows,
         plot_tuning,
         tune_edcs,
     )
@@ -96,7 +93,7 @@ def tune_edcs_command(
         ("torque threshold (switch off)", tuning.torque, PAPER_TORQUE_THRESHOLD, "N m"),
         ("speed threshold (switch on)", tuning.speed, PAPER_SPEED_THRESHOLD, "rad/s"),
     ):
-        if not interval.lower_values and not interval.upper_values:
+        if not interval.bounded:
             console.print(f"{label}: no case of this study bounds it")
             continue
         verdict = "contains" if interval.contains(paper) else "does NOT contain"
@@ -106,16 +103,14 @@ def tune_edcs_command(
             f"lower bound from case {interval.low_case}, upper from case {interval.high_case}; "
             f"{verdict} the paper's {paper:g} {unit}"
         )
-    rows = read_results(out)
-    bogies = bogies_of(rows)
-    if len(bogies) > 1:  # which bogie sets each bound
-        for bogie in bogies:
-            one = margins_from_rows(rows, bogie)
-            parts = []
-            for name, interval, unit in (("torque", one.torque, "N m"),
-                                         ("speed", one.speed, "rad/s")):
-                if interval.lower_values or interval.upper_values:
-                    parts.append(f"{name} ({interval.low:.4g}, {interval.high:.4g}) {unit}")
+    if len(tuning.by_bogie) > 1:  # which bogie sets each bound
+        for bogie, one in tuning.by_bogie.items():
+            parts = [
+                f"{name} ({interval.low:.4g}, {interval.high:.4g}) {unit}"
+                for name, interval, unit in (("torque", one.torque, "N m"),
+                                             ("speed", one.speed, "rad/s"))
+                if interval.bounded
+            ]
             if parts:
                 console.print(f"  {bogie} alone: " + ", ".join(parts))
     peak_case, peak = tuning.tangent_peak

@@ -56,6 +56,11 @@ class Interval:
     upper_values: list[tuple[str, float]] = field(default_factory=list)
 
     @property
+    def bounded(self) -> bool:
+        """True when some case of the study bounds this threshold (from either side)."""
+        return bool(self.lower_values or self.upper_values)
+
+    @property
     def admissible(self) -> bool:
         """True when some threshold satisfies every case (an unbounded side counts as open)."""
         return not (self.low >= self.high)  # NaN on either side compares False
@@ -75,6 +80,8 @@ class EdcsTuning:
     #: (case id, value [N m]) of the largest instantaneous trailing-axle torque difference of
     #: any tangent case with the shaft on; (None, NaN) when the study has none
     tangent_peak: tuple[str | None, float] = (None, math.nan)
+    #: the same margins from each bogie's columns alone (:func:`tune_edcs` fills it)
+    by_bogie: dict[str, EdcsTuning] = field(default_factory=dict)
 
 
 def _columns(row: dict, prefix: str, bogie: str | None = None) -> list[float]:
@@ -149,8 +156,10 @@ def tune_edcs(study: Study, out_dir: str | Path, **run_options: Any) -> EdcsTuni
     """
     metrics = list(study.metrics) + [m for m in TUNING_METRICS if m not in study.metrics]
     summary = run_study(replace(study, metrics=metrics), out_dir, **run_options)
-    tuning = margins_from_rows(read_results(out_dir))
+    rows = read_results(out_dir)
+    tuning = margins_from_rows(rows)
     tuning.summary = summary
+    tuning.by_bogie = {bogie: margins_from_rows(rows, bogie) for bogie in bogies_of(rows)}
     return tuning
 
 
@@ -171,7 +180,7 @@ def plot_tuning(tuning: EdcsTuning, path: str | Path) -> None:
          "after exit (shaft off)", "in curve (shaft off)"),
     )
     for axis, interval, paper, label, lower_label, upper_label in panels:
-        if not interval.lower_values and not interval.upper_values:
+        if not interval.bounded:
             # no band where nothing bounds the threshold (an entrance study has no exit cases)
             axis.text(0.5, 0.5, "no case of this study bounds it", ha="center", va="center",
                       transform=axis.transAxes)
