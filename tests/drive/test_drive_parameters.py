@@ -119,7 +119,11 @@ def test_arrays_carry_the_values():
     assert e.shape == (escs.N_ESCS_PARAMS,)
     assert e[escs.E_TORQUE_LIMIT] == drive.motor.torque_limit.value
     c = drive.edcs_array(1.0 / 3000.0)
-    assert c[edcs.C_WINDOW_SAMPLES] == 6000
+    # the default criterion 'tolerant' averages over tangent_window (0.5 s), 'paper' over 2 s
+    assert drive.edcs.criterion.value == "tolerant"
+    assert c[edcs.C_WINDOW_SAMPLES] == 1500
+    paper = drive.with_values({"edcs.criterion": "paper"})
+    assert paper.edcs_array(1.0 / 3000.0)[edcs.C_WINDOW_SAMPLES] == 6000
     assert c[edcs.C_OFF_RATE] == pytest.approx(10.0)
     smooth = drive.with_values({"edcs.switching": "smooth", "edcs.ramp_rate": 0.5})
     assert smooth.edcs_array(1e-3)[edcs.C_OFF_RATE] == 0.5

@@ -247,6 +247,26 @@ def test_edcs_timing_reverse_curve_one_pair_or_one_per_curve():
     assert two["edcs_pass_B1"] == 1.0 and two["edcs_strict_pass_B1"] == 1.0
 
 
+def test_edcs_switching_by_curve_rows_per_bogie_and_group():
+    from tramdyn.sweep.metrics import edcs_switching_by_curve
+
+    long = _reverse_curve(gap=5.0)  # two groups for B1, none for B2
+    data = _timing_dataset(long, [(2.5, "B1", "off"), (8.0, "B1", "on"), (11.5, "B1", "off"),
+                                  (17.0, "B1", "on"), (4.0, "B2", "off")])
+    rows, tangent = edcs_switching_by_curve(data)
+    assert [(r["bogie"], r["group"]) for r in rows] == [("B1", 0), ("B1", 1)]
+    first, second = rows
+    assert first["entry"] == pytest.approx(2.2) and first["exit"] == pytest.approx(6.2)
+    assert first["radius"] == pytest.approx(50.0) and first["sharp"] and first["curves"] == 1
+    assert first["off_after_entry"] == pytest.approx(0.3)
+    assert first["on_after_exit"] == pytest.approx(1.8)
+    assert second["off_after_entry"] == pytest.approx(11.5 - 11.2)
+    assert second["on_after_exit"] == pytest.approx(17.0 - 15.2)
+    assert first["passed"] and second["passed"] and second["strict"]
+    assert [k for _, k in first["events"]] == ["off", "on"]
+    assert tangent == {"B1": 0, "B2": 1}
+
+
 def test_sustained_difference_takes_the_request_where_recorded():
     """The EDCS watches the request: with ``torque_request`` in the file the sustained
     difference is the request's, the reference's otherwise."""

@@ -264,12 +264,18 @@ edcs:
       (barbera2014 4.3.2), the kinematic difference of a curve (0.45 rad/s at 36 km/h on 100 m)
       does not; 'absolute' averages |w_L - w_R| instead
   criterion:
-    value: paper
+    value: tolerant
     source: >-
-      barbera2014 4.3.2 and 5 (on when the moving average falls below the threshold);
-      'improved': the average over tangent_window below the threshold for tangent_time
-      without a break; 'tolerant': the same, but an excursion above the threshold shorter
-      than tangent_window neither counts nor breaks it (docs/drive.md, section 4)
+      assumption: (issue 18, docs/drive.md section 9) 'tolerant' is the only criterion that
+      keeps the shaft off across the tangent of a reverse curve and on after the last curve
+      over the whole envelope (1919 of 1920 bogie runs in the strict reading, against 1888
+      'improved' and 'paper' 1920 but with one pair per arc of a reverse curve, 60 of 240
+      strict); it costs about 1.5 s more with the shaft off after each curve. 'paper':
+      barbera2014 4.3.2 and 5 (on when the 2 s moving average falls below the threshold), the
+      criterion of the presets that reproduce the paper (edcs, edcs-braking); 'improved': the
+      average over tangent_window below the threshold for tangent_time without a break;
+      'tolerant': the same, but an excursion above the threshold shorter than tangent_window
+      neither counts nor breaks it (docs/drive.md, section 4)
   tangent_window:
     value: 0.5
     unit: "s"

@@ -335,10 +335,68 @@ def _pairs_fit(events: list[tuple[float, str]], curves: list[tuple[float, float]
             and exit_time < on <= exit_time + ON_ALLOWANCE + 1e-9)
 
 
+def _edcs_events(data: xr.Dataset) -> dict[str, list[tuple[float, str]]]:
+    """Each bogie's EDCS events, (time [s], 'off' | 'on'), in time order."""
+    kinds = (data["edcs_event_kind"].values.astype(str) if "edcs_event_kind" in data
+             else np.empty(0, dtype=str))
+    times = data["edcs_event_time"].values if "edcs_event_time" in data else np.empty(0)
+    owners = (data["edcs_event_bogie"].values.astype(str) if "edcs_event_bogie" in data
+              else np.empty(0, dtype=str))
+    return {bogie: sorted((float(t), str(k)) for t, k, b in zip(times, kinds, owners, strict=True)
+                          if b == bogie)
+            for bogie in _bogies(data)}
+
+
+def edcs_switching_by_curve(data: xr.Dataset) -> tuple[list[dict], dict[str, int]]:
+    """The EDCS's switching of every bogie, curve group by curve group (issue 18).
+
+    A group is a curve as its trailing axle sees it, or several with less than ON_ALLOWANCE of
+    tangent between them (a reverse curve; :func:`_curve_groups`). One row per bogie and
+    group: ``bogie``, ``group`` (0, 1, ...), ``entry``/``exit`` of the trailing axle [s],
+    ``radius`` [m] (of the sharpest curve), ``curves`` (number merged), ``sharp``
+    (R <= 100 m), ``events`` (the (time, kind) inside the group's window, from the leading
+    axle's entry to ON_ALLOWANCE after the exit), ``off_after_entry`` (first 'off' minus the
+    entry) and ``on_after_exit`` (last 'on' minus the exit) [s], NaN without such an event,
+    ``passed`` (one clean pair, or one per merged curve; a mild group may have none) and
+    ``strict`` (one clean pair for the whole group). Also, per bogie, the number of events
+    outside every group's window (switching on tangent track).
+    """
+    rows: list[dict] = []
+    tangent_events: dict[str, int] = {}
+    for bogie, mine in _edcs_events(data).items():
+        used = set()
+        for index, group in enumerate(_curve_groups(data, bogie)):
+            start, stop = group["lead_entry"], group["exit"] + ON_ALLOWANCE
+            inside = [(i, e) for i, e in enumerate(mine) if start - 1e-9 <= e[0] <= stop + 1e-9]
+            used.update(i for i, _ in inside)
+            events = [e for _, e in inside]
+            offs = [t for t, k in events if k == "off"]
+            ons = [t for t, k in events if k == "on"]
+            sharp = group["curvature"] * SHARP_RADIUS >= 1.0
+            clean = single = _pairs_fit(events, group["curves"], group["lead_entry"], sharp)
+            if not clean and len(group["curves"]) > 1 and len(events) == 2 * len(group["curves"]):
+                # one pair per curve of the merged group, each clean on its own
+                clean = all(
+                    _pairs_fit(events[2 * c : 2 * c + 2], [curve],
+                               group["lead_entry"] if c == 0 else curve[0], sharp)
+                    for c, curve in enumerate(group["curves"]))
+            rows.append({
+                "bogie": bogie, "group": index, "entry": group["entry"], "exit": group["exit"],
+                "radius": 1.0 / group["curvature"], "curves": len(group["curves"]),
+                "sharp": sharp, "events": events,
+                "off_after_entry": offs[0] - group["entry"] if offs else math.nan,
+                "on_after_exit": ons[-1] - group["exit"] if ons else math.nan,
+                "passed": clean or not (sharp or events),
+                "strict": single or not (sharp or events),
+            })
+        tangent_events[bogie] = len(mine) - len(used)
+    return rows, tangent_events
+
+
 def edcs_timing(data: xr.Dataset) -> dict[str, float]:
     """The EDCS's switching of each bogie against the envelope's targets (issue 18).
 
-    Per bogie, from its trailing axle's curves (:func:`_curve_groups`; times in s):
+    Per bogie, from its curve groups (:func:`edcs_switching_by_curve`; times in s):
     ``edcs_off_after_entry_B<i>`` / ``edcs_on_after_exit_B<i>``: the worst (largest) over its
     curve groups of the first 'off' minus the trailing axle's entry and of the last 'on' of
     the group minus its exit (NaN where the group has no such event); ``edcs_events_B<i>``:
@@ -353,48 +411,18 @@ def edcs_timing(data: xr.Dataset) -> dict[str, float]:
     its curves ("on after the last curve"). ``edcs_pass``, ``edcs_strict_pass``: 1 when every
     bogie passes.
     """
+    rows, tangent_events = edcs_switching_by_curve(data)
+    events = _edcs_events(data)
     result: dict[str, float] = {}
-    kinds = (data["edcs_event_kind"].values.astype(str) if "edcs_event_kind" in data
-             else np.empty(0, dtype=str))
-    times = data["edcs_event_time"].values if "edcs_event_time" in data else np.empty(0)
-    owners = (data["edcs_event_bogie"].values.astype(str) if "edcs_event_bogie" in data
-              else np.empty(0, dtype=str))
     all_pass = all_strict = 1.0
     for bogie in _bogies(data):
-        mine = sorted((float(t), str(k)) for t, k, b in zip(times, kinds, owners, strict=True)
-                      if b == bogie)
-        groups = _curve_groups(data, bogie)
-        used = set()
-        passed = strict = True
-        off_delays, on_delays = [], []
-        for group in groups:
-            start, stop = group["lead_entry"], group["exit"] + ON_ALLOWANCE
-            inside = [(i, e) for i, e in enumerate(mine) if start - 1e-9 <= e[0] <= stop + 1e-9]
-            used.update(i for i, _ in inside)
-            events = [e for _, e in inside]
-            offs = [t for t, k in events if k == "off"]
-            ons = [t for t, k in events if k == "on"]
-            off_delays.append(offs[0] - group["entry"] if offs else math.nan)
-            on_delays.append(ons[-1] - group["exit"] if ons else math.nan)
-            sharp = group["curvature"] * SHARP_RADIUS >= 1.0
-            clean = single = _pairs_fit(events, group["curves"], group["lead_entry"], sharp)
-            if not clean and len(group["curves"]) > 1 and len(events) == 2 * len(group["curves"]):
-                # one pair per curve of the merged group, each clean on its own
-                clean = all(
-                    _pairs_fit(events[2 * c : 2 * c + 2], [curve],
-                               group["lead_entry"] if c == 0 else curve[0], sharp)
-                    for c, curve in enumerate(group["curves"]))
-            if (sharp or events) and not clean:
-                passed = False
-            if (sharp or events) and not single:
-                strict = False
-        tangent = len(mine) - len(used)
-        passed = passed and tangent == 0
-        strict = strict and passed
-        result[f"edcs_off_after_entry_{bogie}"] = _worst(off_delays)
-        result[f"edcs_on_after_exit_{bogie}"] = _worst(on_delays)
-        result[f"edcs_events_{bogie}"] = float(len(mine))
-        result[f"edcs_tangent_events_{bogie}"] = float(tangent)
+        mine = [r for r in rows if r["bogie"] == bogie]
+        passed = all(r["passed"] for r in mine) and tangent_events[bogie] == 0
+        strict = passed and all(r["strict"] for r in mine)
+        result[f"edcs_off_after_entry_{bogie}"] = _worst([r["off_after_entry"] for r in mine])
+        result[f"edcs_on_after_exit_{bogie}"] = _worst([r["on_after_exit"] for r in mine])
+        result[f"edcs_events_{bogie}"] = float(len(events[bogie]))
+        result[f"edcs_tangent_events_{bogie}"] = float(tangent_events[bogie])
         result[f"edcs_pass_{bogie}"] = 1.0 if passed else 0.0
         result[f"edcs_strict_pass_{bogie}"] = 1.0 if strict else 0.0
         all_pass = min(all_pass, result[f"edcs_pass_{bogie}"])

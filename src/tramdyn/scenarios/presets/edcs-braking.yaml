@@ -14,6 +14,7 @@ track:
   irregularity: {level: high, seed: 1, band: [3.0, 150.0]}
 drive:
   mode: edcs
+  edcs: {criterion: paper}   # the paper's switch-on criterion (the drive set's default: tolerant)
   driver_torque:
     kind: piecewise
     basis: time

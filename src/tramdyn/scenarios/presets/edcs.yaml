@@ -10,6 +10,7 @@ track:
   approach: 7.0             # the first axle enters the curve at 0.7 s
   curve: {radius: 100.0, length: 50.0, direction: left, cant: 0.0, transition: 0.0}
   irregularity: {level: high, seed: 1, band: [3.0, 150.0]}
-drive: {mode: edcs, driver_torque: coasting}
+# the paper's switch-on criterion (the drive set's default is 'tolerant', docs/drive.md section 9)
+drive: {mode: edcs, driver_torque: coasting, edcs: {criterion: paper}}
 solver: {time_step: null, output_rate: 200.0}
 contact: {creep_law: she}
