@@ -363,3 +363,24 @@ def test_the_edcs_strict_study_is_a_subset_of_the_envelope():
     known = {key(c) for c in envelope.expand()
              if c.overrides.get("drive.edcs.criterion") == "improved"}
     assert all(key(c) in known for c in cases)
+
+
+def test_the_tolerant_envelope_is_the_envelope_with_the_criterion_replaced():
+    """docs/studies/edcs-envelope-tolerant.yaml (issue 18): the 480 cases of the envelope, each
+    once, with criterion tolerant in place of paper and improved."""
+    from pathlib import Path
+
+    studies = Path(__file__).parents[2] / "docs" / "studies"
+    tolerant = load_study(studies / "edcs-envelope-tolerant.yaml")
+    envelope = load_study(studies / "edcs-envelope.yaml")
+
+    def key(case):
+        args = {k: v for k, v in case.overrides.items() if v is not None}
+        args.pop("drive.edcs.criterion", None)
+        return json.dumps(args, sort_keys=True, default=str)
+
+    cases = tolerant.expand()
+    assert len(cases) == 480
+    assert {c.overrides["drive.edcs.criterion"] for c in cases} == {"tolerant"}
+    assert sorted(key(c) for c in cases) == sorted(
+        key(c) for c in envelope.expand() if c.overrides["drive.edcs.criterion"] == "paper")
