@@ -27,7 +27,7 @@ RADII = (25.0, 50.0, 75.0, 100.0, 150.0, 200.0, 250.0, 300.0, 350.0, 400.0, 450.
 
 
 def steady_overrides(mode: str, radius: float, vehicle: str) -> list[str]:
-    """The overrides of ``reproduce._steady_runs`` for one run, on ``vehicle``."""
+    """The overrides of ``tramdyn.analysis.runs._steady_runs`` for one run, on ``vehicle``."""
     speed = math.sqrt(rp.STEADY_ACCELERATION * radius)
     length = max(200.0, speed * rp.STEADY_DURATION + 60.0)
     return [

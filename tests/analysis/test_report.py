@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from tramdyn.analysis import report
+from tramdyn.analysis import report, report_page
 from tramdyn.errors import InputError
 from tramdyn.sim.results import _add_route
 from tramdyn.track.route import route_from_items
@@ -264,11 +264,11 @@ def test_a_failed_run_reports_its_status_and_the_part_computed(tmp_path):
     table = report.segment_table(data)
     for bogie in ("B1", "B2"):
         assert np.all(np.isfinite(table.columns[f"frictional_energy_{bogie}_J"]))
-    written = report.write_report(data, tmp_path)
+    written = report_page.write_report(data, tmp_path)
     page = (tmp_path / report.REPORT_FILE).read_text()
     assert 'class="status failed"' in page
     assert "failed: Y/Q above the limit" in page
-    assert {p.name for p in written} >= {name for name, _ in report.FIGURES}
+    assert {p.name for p in written} >= {name for name, _ in report_page.FIGURES}
 
 
 def test_a_run_without_samples_still_gets_a_report(tmp_path):
@@ -276,7 +276,7 @@ def test_a_run_without_samples_still_gets_a_report(tmp_path):
     data.attrs["status"] = "failed: no contact found at the start"
     table = report.segment_table(data)
     assert table.columns["frictional_energy_B1_J"] == [0.0] * 5
-    report.write_report(data, tmp_path)
+    report_page.write_report(data, tmp_path)
     assert (tmp_path / report.REPORT_FILE).exists()
 
 

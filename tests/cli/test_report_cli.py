@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from tramdyn.analysis import report
+from tramdyn.analysis import report, report_page
 from tramdyn.cli import main
 from tramdyn.scenarios.build import build_simulation
 from tramdyn.scenarios.schema import load_scenario
@@ -58,7 +58,7 @@ def cli(capsys, *args: str) -> tuple[int, str, str]:
 def test_report_writes_the_page_its_figures_and_one_csv_row_per_segment(run_file, report_dir):
     names = {p.name for p in report_dir.iterdir()}
     assert names == {report.REPORT_FILE, report.SEGMENTS_FILE,
-                     *(name for name, _ in report.FIGURES)}
+                     *(name for name, _ in report_page.FIGURES)}
     with xr.open_dataset(run_file, engine="h5netcdf") as data:
         n_segments = data.sizes["segment"]
         kinds = [str(k) for k in data["segment_kind"].values]
@@ -73,7 +73,7 @@ def test_report_writes_the_page_its_figures_and_one_csv_row_per_segment(run_file
     assert sum(int(r["edcs_switchings_B1"]) for r in rows) >= 1
     page = (report_dir / report.REPORT_FILE).read_text()
     assert "run status: ok" in page and "segments.csv" in page
-    for name, _ in report.FIGURES:
+    for name, _ in report_page.FIGURES:
         assert f'src="{name}"' in page
 
 
@@ -146,7 +146,7 @@ def test_a_file_left_by_a_killed_streamed_run_is_reported_failed(capsys, monkeyp
     ran = [float(r["distance_B1_m"]) for r in rows]
     assert ran[0] == pytest.approx(float(rows[0]["length_m"]), abs=0.1)  # 8 s at 6 m/s: 48 m
     assert ran[-1] == 0.0
-    assert {name for name, _ in report.FIGURES} <= {p.name for p in (tmp_path / "r").iterdir()}
+    assert {name for name, _ in report_page.FIGURES} <= {p.name for p in (tmp_path / "r").iterdir()}
 
 
 def test_older_files_get_their_segments_and_axle_positions_from_the_config(run_file):
@@ -261,7 +261,7 @@ def test_the_page_in_headless_chromium_shows_every_figure(report_dir, tmp_path):
     from PIL import Image
 
     page = report_dir / report.REPORT_FILE
-    n = len(report.FIGURES)
+    n = len(report_page.FIGURES)
     assert figures_state(page, tmp_path / "profile") == ("loaded", f"{n}/{n}")
     shot = tmp_path / "report.png"
     browse(page, tmp_path / "profile", f"--screenshot={shot}", "--window-size=1200,2600")
@@ -283,6 +283,6 @@ def test_the_browser_check_sees_a_missing_figure(report_dir, tmp_path):
     copy = tmp_path / "report"
     shutil.copytree(report_dir, copy)
     (copy / "yq.png").unlink()
-    n = len(report.FIGURES)
+    n = len(report_page.FIGURES)
     assert figures_state(copy / report.REPORT_FILE, tmp_path / "profile") == (
         "missing", f"{n - 1}/{n}")

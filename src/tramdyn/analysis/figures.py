@@ -1,7 +1,7 @@
 """The paper's figures from the reproduction runs, panel for panel (Barbera et al. 2014).
 
 Each ``figN`` function takes the run datasets (run name -> Dataset, see
-:data:`tramdyn.analysis.reproduce.FIGURES`) and a PNG path. Conventions, as in
+:data:`tramdyn.analysis.runs.FIGURES`) and a PNG path. Conventions, as in
 docs/validation: the four wheels of bogie B1, leading axle A1 solid lines and trailing A2
 dashed, left wheels blue/cyan and right wheels red/orange; forces in kN, power in W, torque
 in N m, angular speed in rad/s; lateral force positive towards the left of the track, speed
@@ -17,6 +17,23 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+
+from tramdyn.analysis.measures import (
+    crossover_radius,
+    curve_interval,
+    edcs_events,
+    front_outer_wheel,
+    run_config,
+    steady_state,
+)
+from tramdyn.analysis.runs import (
+    FIGURES,
+    MODES,
+    PAPER,
+    STEADY_ACCELERATION,
+    STEADY_RADII,
+    steady_run_name,
+)
 
 B1_WHEELS = ("B1A1L", "B1A1R", "B1A2L", "B1A2R")
 WHEEL_STYLE = {
@@ -75,8 +92,6 @@ def _speed_difference(data, axle: str) -> np.ndarray:
 
 def _marks(ax, data, shade: bool = True) -> None:
     """Trailing axle of B1 on the curve (shaded) and B1's EDCS events (dash-dotted)."""
-    from tramdyn.analysis.reproduce import curve_interval, edcs_events
-
     if shade and "axle_curvature" in data:
         t = data["time"].values
         if np.abs(data["axle_curvature"].sel(axle="B1A2").values).max() > 0.0:
@@ -91,9 +106,7 @@ def _marks(ax, data, shade: bool = True) -> None:
 
 def sample_text(data) -> str:
     """The irregularity sample a run was made on, for a figure's title ("" on smooth track)."""
-    from tramdyn.analysis.reproduce import _config
-
-    irregularity = (_config(data).get("track") or {}).get("irregularity") or {}
+    irregularity = (run_config(data).get("track") or {}).get("irregularity") or {}
     if irregularity.get("level", "none") == "none":
         return ""
     return (
@@ -185,17 +198,6 @@ def fig4(datasets, path: Path) -> Path:
 def fig5(datasets, path: Path) -> Path:
     """Steady state vs radius at 0.5 m/s²: (a) front outer wheel lateral force, (b) total
     frictional power of the bogie; solid axles and IRWs."""
-    from tramdyn.analysis.reproduce import (
-        MODES,
-        PAPER,
-        STEADY_ACCELERATION,
-        STEADY_RADII,
-        crossover_radius,
-        front_outer_wheel,
-        steady_run_name,
-        steady_state,
-    )
-
     plt = _pyplot()
     fig, axes = plt.subplots(2, 1, figsize=(8, 6.4), sharex=True)
     style = {"solid": ("tab:red", "o-"), "irw": ("tab:blue", "s--")}
@@ -388,8 +390,6 @@ DRAW = {
 
 def draw_figures(names, datasets: dict, out: str | Path) -> list[Path]:
     """Draw each figure of ``names`` whose runs are all in ``datasets`` as ``out/NAME.png``."""
-    from tramdyn.analysis.reproduce import FIGURES
-
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     paths = []

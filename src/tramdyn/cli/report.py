@@ -30,7 +30,8 @@ def report_command(
         raise InputError("--out", str(out), "a folder that does not exist yet or is empty "
                          "(or add --overwrite)")
     data = _open(run)
-    from tramdyn.analysis.report import REPORT_FILE, check_results, status, write_report
+    from tramdyn.analysis.report import REPORT_FILE, check_results, status
+    from tramdyn.analysis.report_page import write_report
     from tramdyn.io import atomic_directory
 
     with data:

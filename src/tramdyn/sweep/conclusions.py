@@ -55,7 +55,7 @@ def _parse(item: str) -> tuple[str, Any]:
 
 
 def point_id(point: dict[str, Any]) -> str:
-    from tramdyn.sweep.study import case_hash
+    from tramdyn.sweep.cases import case_hash
 
     return case_hash("conclusions-point", point)
 
@@ -65,7 +65,7 @@ def expand_conclusions(study) -> list:
     of :data:`CONCLUSION_FIGURES` (ensembles over ``study.seeds``, default 1..10)."""
     from tramdyn.analysis import ensemble
     from tramdyn.analysis import reproduce as rp
-    from tramdyn.sweep.study import Case, case_hash
+    from tramdyn.sweep.cases import Case, case_hash
 
     seeds = ensemble.parse_seeds(study.seeds or ensemble.DEFAULT_SEEDS, "study seeds")
     cases = []
@@ -239,7 +239,7 @@ def plot_conclusions(study, records: list[dict[str, Any]], path: str | Path) -> 
     import matplotlib.pyplot as plt
     import numpy as np
 
-    from tramdyn.analysis.reproduce import STEADY_RADII
+    from tramdyn.analysis.runs import STEADY_RADII
 
     names = list(CONCLUSIONS)
     grid = np.array(

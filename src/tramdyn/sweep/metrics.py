@@ -93,10 +93,10 @@ def lateral_force_steady(data: xr.Dataset) -> dict[str, float]:
 
 
 def steady_state(data: xr.Dataset) -> dict[str, float]:
-    """The reproduction's Fig. 5 quantities (``tramdyn.analysis.reproduce.steady_state``): the
+    """The reproduction's Fig. 5 quantities (``tramdyn.analysis.measures.steady_state``): the
     front outer wheel's lateral force [N] and B1's frictional power [W], means over the last
     2 s of the run."""
-    from tramdyn.analysis.reproduce import steady_state as reproduction_steady_state
+    from tramdyn.analysis.measures import steady_state as reproduction_steady_state
 
     force, power = reproduction_steady_state(data)
     return {"steady_front_outer_lateral_force": force, "steady_frictional_power_B1": power}

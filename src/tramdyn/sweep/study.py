@@ -25,9 +25,7 @@ of the cases in the file; the study fingerprint hashes the whole definition.
 
 from __future__ import annotations
 
-import hashlib
 import itertools
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -35,6 +33,7 @@ from typing import Any
 import yaml
 
 from tramdyn.errors import InputError
+from tramdyn.sweep.cases import Case, _hash, case_hash  # noqa: F401  (case_hash: the study's API)
 
 STUDY_KEYS = (
     "base", "set", "grid", "linked", "cases", "seeds", "metrics", "name", "description",
@@ -45,23 +44,6 @@ STUDY_KEYS = (
 CONCLUSION_SETS = ("paper",)
 SEED_KEY = "track.irregularity.seed"
 PRESET_DIR = Path(__file__).resolve().parent / "presets"
-
-
-@dataclass(frozen=True)
-class Case:
-    """One run of a study: its id and the dotted-key overrides applied to the base scenario."""
-
-    case_id: str
-    overrides: dict[str, Any]
-    #: the scenario this case starts from (None: the study's ``base``)
-    base: str | None = None
-    #: conclusion studies: the factor point (its id) and the reproduction run this case is
-    point: str | None = None
-    run: str | None = None
-
-    def set_args(self) -> list[str]:
-        """The overrides as ``--set`` items (values as JSON, which YAML reads back unchanged)."""
-        return [f"{key}={json.dumps(value)}" for key, value in self.overrides.items()]
 
 
 @dataclass
@@ -140,16 +122,6 @@ class Study:
                     seen.add(case_id)
                     cases.append(Case(case_id, overrides))
         return cases
-
-
-def case_hash(base: str, overrides: dict[str, Any]) -> str:
-    """Stable id of a case: 12 hex digits of SHA-256 of the base and the sorted overrides."""
-    return _hash({"base": base, "overrides": overrides})[:12]
-
-
-def _hash(data: Any) -> str:
-    text = json.dumps(data, sort_keys=True, separators=(",", ":"), default=str)
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
 def study_preset_names() -> list[str]:
