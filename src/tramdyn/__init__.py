@@ -14,7 +14,7 @@ __version__ = "0.1.0"
 #: sub-packages outside the compiled engine: no module with numba code imports them (checked by
 #: tests/test_numba_cache_scope.py), so their source cannot change a compiled kernel and is left
 #: out of the cache digest; editing the CLI, a study or a plot then needs no 35 s recompile
-NOT_COMPILED_PACKAGES = ("analysis", "cli", "scenarios", "sweep")
+NOT_COMPILED_PACKAGES = ("analysis", "cli", "docs", "scenarios", "sweep")
 
 
 def engine_digest() -> str:

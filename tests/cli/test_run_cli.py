@@ -243,7 +243,10 @@ def test_sigterm_keeps_a_complete_partial_result(tmp_path):
         assert status.startswith("failed: interrupted at t = ")
         stopped = float(re.search(r"t = ([0-9.]+) s", status).group(1))
         time = data["time"].values
-        assert 10.0 < time[-1] < 3600.0  # past the two windows seen written
+        # past the first window (5 s): the partial file's size changes more than once per
+        # appended window (data, then the sync of its metadata), so three sizes seen may be
+        # one window; on a loaded machine the signal then comes at about 6 s
+        assert 5.0 < time[-1] < 3600.0
         # the stopping chunk's records: the last one record interval before its end
         interval = 1.0 / data.attrs["output_rate_hz"]
         assert stopped - interval - 1e-6 <= time[-1] < stopped

@@ -655,6 +655,51 @@ def _seed_count(entry: dict) -> str:
     return text
 
 
+def headline_table(summary: dict) -> list[str]:
+    """The headline numbers as Markdown table lines: per paper number, ours (ensemble mean),
+    the median, the interval, the seeds, the paper's and the ratio (summary.md, the README)."""
+    lines = [
+        "| quantity | key | ours | median | 90 % interval | seeds | paper | ours / paper |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for key, entry in summary.items():
+        if not key.startswith(("tangent.", "edcs.", "braking.", "steady.")):
+            continue
+        if isinstance(entry["value"], list):
+            continue
+        unit = entry["unit"]
+        ours = _fmt(entry["value"], unit)
+        if entry.get("note"):
+            ours = entry["note"] if entry["value"] is None else f"{ours} ({entry['note']})"
+        ratio = "–" if entry["ratio"] is None else f"{entry['ratio']:.3f}"
+        median = _fmt(entry.get("median"), unit)
+        lines.append(
+            f"| {entry['description']} | `{key}` | {ours} | {median} | {_interval(entry, unit)}"
+            f" | {_seed_count(entry)} | {_fmt(entry['paper'], unit)} | {ratio} |"
+        )
+    return lines
+
+
+def checks_table(summary: dict) -> list[str]:
+    """The issue's checks as Markdown table lines (summary.md, the README)."""
+    lines = [
+        "| check | ours | 90 % interval | seeds | paper | verdict |",
+        "|---|---|---|---|---|---|",
+    ]
+    for check in summary["checks"]:
+        ours = "–" if check["value"] is None else f"{check['value']:.3f}"
+        paper = "–" if check["paper"] is None else f"{check['paper']:.3f}"
+        verdict = "pass" if check["passed"] else "**FAIL**"
+        if "interval_clear" in check:
+            verdict += (" (interval clear of the limit)" if check["interval_clear"]
+                        else " (interval reaches past the limit)")
+        lines.append(
+            f"| {check['name']} | {ours} | {_interval(check, '1')} | "
+            f"{len(check['seeds']) if 'seeds' in check else '–'} | {paper} | {verdict} |"
+        )
+    return lines
+
+
 def summary_markdown(summary: dict) -> str:
     """``summary.md``: the headline numbers (ensemble mean, median, interval), the numbers seed
     by seed, the Fig. 5 sweep and the checks as tables."""
@@ -675,25 +720,7 @@ def summary_markdown(summary: dict) -> str:
             "paper's.",
             "",
         ]
-    lines += [
-        "| quantity | key | ours | median | 90 % interval | seeds | paper | ours / paper |",
-        "|---|---|---|---|---|---|---|---|",
-    ]
-    for key, entry in summary.items():
-        if not key.startswith(("tangent.", "edcs.", "braking.", "steady.")):
-            continue
-        if isinstance(entry["value"], list):
-            continue
-        unit = entry["unit"]
-        ours = _fmt(entry["value"], unit)
-        if entry.get("note"):
-            ours = entry["note"] if entry["value"] is None else f"{ours} ({entry['note']})"
-        ratio = "–" if entry["ratio"] is None else f"{entry['ratio']:.3f}"
-        median = _fmt(entry.get("median"), unit)
-        lines.append(
-            f"| {entry['description']} | `{key}` | {ours} | {median} | {_interval(entry, unit)}"
-            f" | {_seed_count(entry)} | {_fmt(entry['paper'], unit)} | {ratio} |"
-        )
+    lines += headline_table(summary)
     per_seed = [k for k, e in summary.items() if isinstance(e, dict) and "per_seed" in e]
     if per_seed and seeds:
         lines += [
@@ -732,22 +759,7 @@ def summary_markdown(summary: dict) -> str:
                 f" {s['steady.frictional_power_irw_W']['value'][k]:.0f} |"
             )
     if summary["checks"]:
-        lines += [
-            "",
-            "| check | ours | 90 % interval | seeds | paper | verdict |",
-            "|---|---|---|---|---|---|",
-        ]
-        for check in summary["checks"]:
-            ours = "–" if check["value"] is None else f"{check['value']:.3f}"
-            paper = "–" if check["paper"] is None else f"{check['paper']:.3f}"
-            verdict = "pass" if check["passed"] else "**FAIL**"
-            if "interval_clear" in check:
-                verdict += (" (interval clear of the limit)" if check["interval_clear"]
-                            else " (interval reaches past the limit)")
-            lines.append(
-                f"| {check['name']} | {ours} | {_interval(check, '1')} | "
-                f"{len(check['seeds']) if 'seeds' in check else '–'} | {paper} | {verdict} |"
-            )
+        lines += ["", *checks_table(summary)]
     bad = {n: r["status"] for n, r in meta["runs"].items() if r["status"] != "ok"}
     if bad:
         text = ", ".join(f"{n} ({s})" for n, s in bad.items())

@@ -19,6 +19,7 @@ except ImportError:  # pragma: no cover
 
 # Command modules: importing them registers their commands.
 from tramdyn.cli import contact as _contact  # noqa: E402,F401
+from tramdyn.cli import docs as _docs  # noqa: E402,F401
 from tramdyn.cli import geometry as _geometry  # noqa: E402,F401
 from tramdyn.cli import report as _report  # noqa: E402,F401
 from tramdyn.cli import reproduce as _reproduce  # noqa: E402,F401
