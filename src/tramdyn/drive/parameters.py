@@ -1,9 +1,9 @@
 """Drive parameter sets: wheel-hub PMSM, inverter, DCS, ESCS and EDCS settings from YAML.
 
 A drive set (``src/tramdyn/params/drive-*.yaml``; the packaged one is ``drive-hub-motor``) is a
-tree whose leaves are ``{value, unit, source}`` like the vehicle sets
-(:mod:`tramdyn.vehicle.parameters`, whose leaf type and checks are reused here), plus a few
-settings ``{value, source}`` whose value is a word or a flag (``edcs.switching: step``).
+tree whose leaves are ``{value, unit, source}`` like the vehicle sets (the leaf types and
+their checks are shared: :mod:`tramdyn.params.types`), plus a few settings ``{value, source}``
+whose value is a word or a flag (``edcs.switching: step``).
 
 :func:`load_drive` reads a packaged set by name or a YAML file by path and returns a frozen
 :class:`DriveParameters`; a bad value gives one :class:`~tramdyn.errors.InputError` naming the
@@ -26,36 +26,53 @@ import math
 import os
 from collections.abc import Mapping
 from functools import cache
-from importlib import resources
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Any
 
 import numpy as np
-import yaml
-from pydantic import (
-    AfterValidator,
-    BaseModel,
-    ConfigDict,
-    ValidationError,
-    field_validator,
-    model_validator,
-)
+from pydantic import ValidationError, model_validator
 
 from tramdyn.errors import InputError
+from tramdyn.params.reading import (
+    YAML_SUFFIXES,
+    packaged_names,
+    packaged_text,
+    read_text,
+    yaml_mapping,
+)
 
-# the vehicle sets' leaf type and checks (one style for every parameter file of the project)
-from tramdyn.vehicle.parameters import (
-    _ERROR_TYPE,
-    _NOT_NEGATIVE,
-    _POSITIVE,
-    Quantity,
-    _bad,
-    _check_source,
-    _did_you_mean,
-    _DocumentedSet,
-    _leaf,
-    _model_of,
-    _Range,
+# the leaf types and checks of every parameter file of the project
+from tramdyn.params.types import (
+    AngularSpeed,
+    Current,
+    DocumentedSet,
+    Inductance,
+    Inertia,
+    InertiaGain,
+    Length,
+    MagnetFlux,
+    Node,
+    PolePairs,
+    PositiveFactor,
+    Power,
+    Rate,
+    RateNotNegative,
+    Resistance,
+    RotationalDamping,
+    RotationalStiffness,
+    Setting,
+    Speed,
+    TimeNotNegative,
+    TimePositive,
+    Torque,
+    Voltage,
+    bad,
+    choice,
+    collect_leaves,
+    did_you_mean,
+    flag,
+    input_error,
+    parameter_table,
 )
 
 __all__ = [
@@ -72,79 +89,12 @@ __all__ = [
 DEFAULT_DRIVE = "drive-hub-motor"
 #: packaged drive sets are the files params/drive-*.yaml
 _DRIVE_PREFIX = "drive-"
-_YAML_SUFFIXES = (".yaml", ".yml")
 SWITCHING_MODES = ("step", "smooth")
 AVERAGE_KINDS = ("signed", "absolute")
 CRITERIA = ("paper", "improved", "tolerant")
 
-_POLE_PAIRS = _Range("a whole number of at least 1", lambda v: v >= 1 and float(v).is_integer())
 
-Resistance = _leaf("ohm", _POSITIVE)
-Inductance = _leaf("H", _POSITIVE)
-MagnetFlux = _leaf("Wb", _POSITIVE)
-PolePairs = _leaf("-", _POLE_PAIRS)
-RotorInertia = _leaf("kg m^2", _POSITIVE)
-TorqueLimit = _leaf("N m", _POSITIVE)
-Power = _leaf("W", _POSITIVE)
-Current = _leaf("A", _POSITIVE)
-Voltage = _leaf("V", _POSITIVE)
-ProportionalGainPU = _leaf("-", _POSITIVE)
-IntegralGainPU = _leaf("1/s", _NOT_NEGATIVE)
-TimePositive = _leaf("s", _POSITIVE)
-TimeNotNegative = _leaf("s", _NOT_NEGATIVE)
-ShaftDamping = _leaf("N m s/rad", _NOT_NEGATIVE)
-ShaftStiffness = _leaf("N m/rad", _NOT_NEGATIVE)
-ShaftInertia = _leaf("N m s^2/rad", _NOT_NEGATIVE)
-RangeFactor = _leaf("-", _POSITIVE)
-TorqueThreshold = _leaf("N m", _POSITIVE)
-SpeedThreshold = _leaf("rad/s", _POSITIVE)
-Rate = _leaf("1/s", _POSITIVE)
-Length = _leaf("m", _POSITIVE)
-Speed = _leaf("m/s", _POSITIVE)
-
-
-class Setting(BaseModel):
-    """A non-numeric parameter: a word or a flag, and where the choice comes from."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-    value: Any
-    source: str
-
-    @field_validator("source", mode="before")
-    @classmethod
-    def _source_text(cls, source: Any) -> str:
-        if not isinstance(source, str) or not source.strip():
-            raise _bad(
-                "a non-empty text: a key of sources (plus page or table) or 'assumption: ...'",
-                source,
-            )
-        return " ".join(source.split())
-
-
-def _choice(words: tuple[str, ...]) -> Any:
-    def check(setting: Setting) -> Setting:
-        if not isinstance(setting.value, str) or setting.value not in words:
-            raise _bad(" or ".join(repr(w) for w in words), setting.value, part="value")
-        return setting
-
-    return Annotated[Setting, AfterValidator(check)]
-
-
-def _flag() -> Any:
-    def check(setting: Setting) -> Setting:
-        if not isinstance(setting.value, bool):
-            raise _bad("true or false", setting.value, part="value")
-        return setting
-
-    return Annotated[Setting, AfterValidator(check)]
-
-
-class _Node(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class Motor(_Node):
+class Motor(Node):
     """Wheel-hub PMSM (paper eq. 2, L_d = L_q = L_s) and its drive's limits."""
 
     resistance: Resistance  #: R_s [ohm]
@@ -153,69 +103,69 @@ class Motor(_Node):
     pole_pairs: PolePairs  #: n
     #: [kg m^2], adds to every wheel's spin inertia in every mode (the vehicle set's
     #: bodies.wheel.spin_inertia is the wheel without it)
-    rotor_inertia: RotorInertia
+    rotor_inertia: Inertia
     #: [W] the rating the torque limit is derived from (documentation: no power limit is
     #: modelled)
     continuous_power: Power
-    torque_limit: TorqueLimit  #: |T_ref| saturation [N m]
+    torque_limit: Torque  #: |T_ref| saturation [N m]
     current_limit: Current  #: |i_q,ref| saturation [A], magnitude in the (d, q) frame
 
 
-class Inverter(_Node):
+class Inverter(Node):
     dc_link_voltage: Voltage  #: [V]; voltage limit |v_dq| = V_dc / sqrt(2) (docs/drive.md)
 
 
-class Dcs(_Node):
+class Dcs(Node):
     """Current controllers (per unit) of the vector control."""
 
     base_current: Current
     base_voltage: Voltage
-    kp: ProportionalGainPU  #: [pu voltage / pu current]
-    ki: IntegralGainPU  #: [pu voltage / (pu current s)]
+    kp: PositiveFactor  #: [pu voltage / pu current]
+    ki: RateNotNegative  #: [pu voltage / (pu current s)]
     tracking_time: TimePositive  #: back-calculation anti-windup time constant [s]
-    decoupling: _flag()  #: feed-forward of back-EMF and cross-coupling terms
+    decoupling: flag()  #: feed-forward of back-EMF and cross-coupling terms
 
 
-class Escs(_Node):
+class Escs(Node):
     """Electric-shaft PID on the speed difference of an axle's wheels."""
 
-    kp: ShaftDamping  #: [N m s/rad]: a virtual torsional damper
-    ki: ShaftStiffness  #: [N m/rad]: a virtual torsional spring (the integral of the speed
+    kp: RotationalDamping  #: [N m s/rad]: a virtual torsional damper
+    ki: RotationalStiffness  #: [N m/rad]: a virtual torsional spring (the integral of the speed
     # difference is the relative twist of the two wheels)
-    kd: ShaftInertia  #: [N m s^2/rad]
+    kd: InertiaGain  #: [N m s^2/rad]
     derivative_filter_time: TimePositive  #: first-order filter of the derivative [s]
     tracking_time: TimePositive  #: anti-windup back-calculation time constant [s]
     #: D / motor.torque_limit: the shaft's output dT (its request) lies within +-D
-    output_range: RangeFactor
+    output_range: PositiveFactor
 
 
-class Edcs(_Node):
+class Edcs(Node):
     """Switching logic of one bogie (paper sections 4.3 and 5)."""
 
-    torque_threshold: TorqueThreshold
+    torque_threshold: Torque
     hold_time: TimeNotNegative
     switch_off_time: TimeNotNegative
     switch_on_time: TimeNotNegative
     average_window: TimePositive
-    speed_threshold: SpeedThreshold
-    switching: _choice(SWITCHING_MODES)
+    speed_threshold: AngularSpeed
+    switching: choice(SWITCHING_MODES)
     ramp_rate: Rate  #: authority change per second in the smooth mode [1/s]
-    average: _choice(AVERAGE_KINDS)
+    average: choice(AVERAGE_KINDS)
     #: switch-on rule: the paper's moving average, or 'improved' (below the threshold for
     #: tangent_time, averaged over tangent_window; tramdyn.drive.edcs)
-    criterion: _choice(CRITERIA)
+    criterion: choice(CRITERIA)
     tangent_window: TimePositive
     tangent_time: TimeNotNegative
 
 
-class Design(_Node):
+class Design(Node):
     """Design point of the checks (not used by the kernels)."""
 
     wheel_radius: Length
     top_speed: Speed
 
 
-class DriveParameters(_DocumentedSet):
+class DriveParameters(DocumentedSet):
     """A checked drive parameter set (SI values in ``.value`` of every numeric leaf)."""
 
     name: str
@@ -233,31 +183,30 @@ class DriveParameters(_DocumentedSet):
         m = self.motor
         reachable = m.current_limit.value * self.torque_constant
         if m.torque_limit.value > reachable * (1.0 + 1e-12):
-            raise _bad(
+            raise bad(
                 f"at most motor.current_limit * pole_pairs * magnet_flux = {reachable:.6g} N m "
                 "(the torque the current limit allows)",
                 m.torque_limit.value, key="motor.torque_limit",
             )
         emf = self.back_emf(self.design.top_speed.value / self.design.wheel_radius.value)
         if emf >= self.voltage_limit:
-            raise _bad(
+            raise bad(
                 f"small enough that the back-EMF at design.top_speed ({emf:.6g} V) is below the "
                 f"voltage limit inverter.dc_link_voltage/sqrt(2) = {self.voltage_limit:.6g} V",
                 m.magnet_flux.value, key="motor.magnet_flux",
             )
         largest = 2.0 * self.escs_output_limit
         if self.edcs.torque_threshold.value >= largest:
-            raise _bad(
+            raise bad(
                 f"below twice the ESCS output limit escs.output_range x motor.torque_limit "
                 f"({largest:.6g} N m, the largest difference of an axle's torque requests), or "
                 "the shaft never switches off",
                 self.edcs.torque_threshold.value, key="edcs.torque_threshold",
             )
         if self.escs.kp.value == 0.0 and self.escs.ki.value == 0.0:
-            raise _bad("positive when escs.ki is 0 (an electric shaft needs a gain)", 0.0,
+            raise bad("positive when escs.ki is 0 (an electric shaft needs a gain)", 0.0,
                        key="escs.kp")
-        for key, leaf in self.leaves().items():
-            _check_source(key, leaf.source, self.sources)
+        self.check_sources()
         return self
 
     # -- derived quantities ----------------------------------------------------------------
@@ -350,34 +299,11 @@ class DriveParameters(_DocumentedSet):
         """EDCS parameters for :func:`tramdyn.drive.edcs.edcs_update` at the RK4 step [s]."""
         from tramdyn.drive.edcs import edcs_parameter_array
 
-        c = self.edcs
-        return edcs_parameter_array(
-            time_step=time_step,
-            torque_threshold=c.torque_threshold.value,
-            hold_time=c.hold_time.value,
-            switch_off_time=c.switch_off_time.value,
-            switch_on_time=c.switch_on_time.value,
-            average_window=c.average_window.value,
-            speed_threshold=c.speed_threshold.value,
-            switching=c.switching.value,
-            ramp_rate=c.ramp_rate.value,
-            average=c.average.value,
-            criterion=c.criterion.value,
-            tangent_window=c.tangent_window.value,
-            tangent_time=c.tangent_time.value,
-        )
+        # the keys of the edcs section are the keywords of edcs_parameter_array
+        values = {key: parameter.value for key, parameter in collect_leaves(self.edcs).items()}
+        return edcs_parameter_array(time_step=time_step, **values)
 
-    # -- access ----------------------------------------------------------------------------
-    def leaves(self) -> dict[str, Quantity | Setting]:
-        """Every parameter by dotted key (``motor.resistance``), in file order."""
-        out: dict[str, Quantity | Setting] = {}
-        _collect(self, "", out)
-        return out
-
-    def values(self) -> dict[str, float | str | bool]:
-        """Every parameter's value (SI for the numeric ones) by dotted key."""
-        return {key: leaf.value for key, leaf in self.leaves().items()}
-
+    # -- access (leaves(), values(): DocumentedSet's) -----------------------------------
     def with_values(self, overrides: Mapping[str, Any]) -> DriveParameters:
         """A checked copy with some leaf values replaced (dotted keys, SI values or words).
 
@@ -388,7 +314,7 @@ class DriveParameters(_DocumentedSet):
         data = self.model_dump(mode="python")
         for key, value in overrides.items():
             if key not in leaves:
-                raise InputError(key, value, "a drive parameter key" + _did_you_mean(key, leaves))
+                raise InputError(key, value, "a drive parameter key" + did_you_mean(key, leaves))
             node = data
             *parents, last = key.split(".")
             for part in parents:
@@ -402,31 +328,12 @@ class DriveParameters(_DocumentedSet):
         return drive_from_mapping(data)
 
 
-def _collect(node: BaseModel, prefix: str, out: dict[str, Quantity | Setting]) -> None:
-    for name in type(node).model_fields:
-        child = getattr(node, name)
-        key = f"{prefix}{name}"
-        if isinstance(child, Quantity | Setting):
-            out[key] = child
-        elif isinstance(child, BaseModel):
-            _collect(child, key + ".", out)
-
-
 # ----------------------------------------------------------------------------------------------
 # reading
 # ----------------------------------------------------------------------------------------------
-def _params_folder():
-    return resources.files("tramdyn") / "params"
-
-
 def drive_names() -> list[str]:
     """Names of the packaged drive sets (params/drive-*.yaml), the default first."""
-    names = sorted(
-        Path(entry.name).stem
-        for entry in _params_folder().iterdir()
-        if entry.name.startswith(_DRIVE_PREFIX) and entry.name.endswith(_YAML_SUFFIXES)
-    )
-    return sorted(names, key=lambda n: n != DEFAULT_DRIVE)
+    return packaged_names(lambda file: file.startswith(_DRIVE_PREFIX), DEFAULT_DRIVE)
 
 
 def load_drive(name_or_path: str | os.PathLike[str] = DEFAULT_DRIVE) -> DriveParameters:
@@ -436,37 +343,17 @@ def load_drive(name_or_path: str | os.PathLike[str] = DEFAULT_DRIVE) -> DrivePar
     if spec in names:
         return _load_packaged(spec)
     path = Path(spec).expanduser()
-    if path.suffix.lower() not in _YAML_SUFFIXES and not path.is_file():
+    if path.suffix.lower() not in YAML_SUFFIXES and not path.is_file():
         raise InputError(
             "drive.parameters", spec,
-            f"one of {', '.join(names)} or a path to a YAML file" + _did_you_mean(spec, names),
+            f"one of {', '.join(names)} or a path to a YAML file" + did_you_mean(spec, names),
         )
-    if not path.is_file():
-        raise InputError("drive file", spec, "an existing file")
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError("drive file", spec, f"a readable UTF-8 text file ({exc})") from None
-    return _from_text(text, origin=spec)
+    return drive_from_mapping(yaml_mapping(read_text(path, spec, "drive file"), spec, "drive file"))
 
 
 @cache
 def _load_packaged(name: str) -> DriveParameters:
-    entry = next(
-        e for e in _params_folder().iterdir() if e.name in (name + s for s in _YAML_SUFFIXES)
-    )
-    return _from_text(entry.read_text(encoding="utf-8"), origin=f"{name} (packaged)")
-
-
-def _from_text(text: str, origin: str) -> DriveParameters:
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        problem = " ".join(str(getattr(exc, "problem", None) or exc).split())
-        raise InputError("drive file", origin, f"valid YAML ({problem})") from None
-    if not isinstance(data, dict):
-        raise InputError("drive file", origin, "a YAML mapping of parameter names to values")
-    return drive_from_mapping(data)
+    return drive_from_mapping(yaml_mapping(packaged_text(name), f"{name} (packaged)", "drive file"))
 
 
 def drive_from_mapping(data: Mapping[str, Any]) -> DriveParameters:
@@ -474,70 +361,14 @@ def drive_from_mapping(data: Mapping[str, Any]) -> DriveParameters:
     try:
         return DriveParameters.model_validate(dict(data))
     except ValidationError as exc:
-        raise _input_error(exc) from None
-
-
-# ----------------------------------------------------------------------------------------------
-# one-line errors (as the vehicle loader's, with the drive tree for the key hints)
-# ----------------------------------------------------------------------------------------------
-class _Missing:
-    def __str__(self) -> str:
-        return "(missing)"
-
-
-_MISSING = _Missing()
-
-
-def _known_keys(loc: list[str]) -> list[str]:
-    model: type[BaseModel] | None = DriveParameters
-    for part in loc:
-        field = model.model_fields.get(part) if model else None
-        model = _model_of(field.annotation) if field else None
-        if model is None:
-            return []
-    return list(model.model_fields) if model else []
-
-
-def _input_error(exc: ValidationError) -> InputError:
-    errors = exc.errors(include_url=False)
-    error = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
-    loc = [str(part) for part in error["loc"]]
-    context = error.get("ctx") or {}
-    kind = error["type"]
-    if kind == _ERROR_TYPE:
-        if context.get("key"):
-            loc = loc + [context["key"]]
-        elif context.get("part") and context["part"] != "value":
-            loc = loc + [context["part"]]
-        elif loc and loc[-1] == "value":
-            loc = loc[:-1]
-        return InputError(".".join(loc) or "drive", context.get("given"), context["allowed"])
-    field = ".".join(loc) or "drive"
-    if kind == "extra_forbidden":
-        known = _known_keys(loc[:-1])
-        hint = _did_you_mean(loc[-1], known) or f" ({', '.join(known)})"
-        return InputError(field, error["input"], "a known key" + hint)
-    if kind == "missing":
-        return InputError(field, _MISSING, "given (a required key)")
-    if kind in ("model_type", "model_attributes_type", "dict_type"):
-        known = _known_keys(loc)
-        return InputError(field, error["input"], f"a mapping with the keys {', '.join(known)}")
-    return InputError(field, error.get("input"), error["msg"][0].lower() + error["msg"][1:])
+        raise input_error(exc, DriveParameters, "drive") from None
 
 
 # ----------------------------------------------------------------------------------------------
 # documentation
 # ----------------------------------------------------------------------------------------------
-def drive_parameter_table(drive: DriveParameters) -> str:
-    """A markdown table of every parameter: key, value, unit, source (for docs/drive.md)."""
-    lines = ["| key | value | unit | source |", "|---|---|---|---|"]
-    for key, leaf in drive.leaves().items():
-        source = leaf.source.replace("|", "/")
-        if isinstance(leaf, Quantity):
-            lines.append(f"| `{key}` | {leaf.value:.6g} | {leaf.unit} | {source} |")
-        else:
-            lines.append(f"| `{key}` | {leaf.value} | | {source} |")
-    return "\n".join(lines) + "\n"
+#: a markdown table of every parameter: key, value, unit, source (for docs/drive.md)
+drive_parameter_table = parameter_table
 
 
 if __name__ == "__main__":  # regenerate the table of docs/drive.md
