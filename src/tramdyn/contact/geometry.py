@@ -308,109 +308,54 @@ def wheel_on_rail(
     ``centre_out`` (N_SLOTS) the wheel y of the centre of each patch's region (gap within
     REGION_DEPTH of its floor, gap-weighted, as CONTACT's weighted patch centre): it moves
     continuously where the floor of a flat region jumps, so slots are matched by it.
+
+    Steps: place the wheel (:func:`_place_wheel`: rigid contact height), search the normal gap
+    (:func:`_normal_gaps`), find the patches (:func:`_gap_valleys`, :func:`_valley_quantities`)
+    and put them into their slots (:func:`_assign_slots`), then settle the touching patch at
+    zero clearance (:func:`_settle_touching`).
     """
-    c = np.cos(tilt)
-    s = np.sin(tilt)
     n = wheel_y.size
     Y = np.empty(n)
     Z = np.empty(n)
     vertical_gap = np.empty(n)
     lead = np.empty(n)
-    # 1. place the yawed wheel's envelope, tilted, with its taping point at (u, 0); rigid
-    # contact height
-    lowest = np.inf
-    for j in range(n):
-        y_env, z_env, lead[j] = yawed_envelope(
-            wheel_y,
-            wheel_z,
-            wheel_normal_y,
-            wheel_normal_z,
-            yaw,
-            taping_half_distance,
-            nominal_radius,
-            j,
-        )
-        Y[j] = u + c * y_env - s * z_env
-        Z[j] = s * y_env + c * z_env
-        vertical_gap[j] = Z[j] - _rail_height(rail_y, rail_z, Y[j])
-        if vertical_gap[j] < lowest:
-            lowest = vertical_gap[j]
-    h0 = -lowest
-    # 2. signed normal distance of each candidate wheel point at h0
+    h0 = _place_wheel(
+        u,
+        tilt,
+        yaw,
+        taping_half_distance,
+        nominal_radius,
+        wheel_y,
+        wheel_z,
+        wheel_normal_y,
+        wheel_normal_z,
+        rail_y,
+        rail_z,
+        Y,
+        Z,
+        vertical_gap,
+        lead,
+    )
     distance = np.full(n, np.inf)
     rail_index = np.zeros(n, dtype=np.int64)
     rail_t = np.zeros(n)
-    m = rail_y.size
-    for j in range(n):
-        # steep wheel points (flanks, back) are candidates whatever their vertical gap
-        steep = abs(c * wheel_normal_y[j] - s * wheel_normal_z[j]) > 0.3
-        gap_here = vertical_gap[j] + h0
-        if not (gap_here < CANDIDATE_GAP or steep):
-            continue
-        py = Y[j]
-        pz = Z[j] + h0
-        # the rail point right below is gap_here away, so the closest one is no farther
-        # laterally than that (plus a sample): a narrow window for the tread, wide for flanks
-        window = SEARCH_WINDOW
-        if gap_here >= 0.0 and gap_here + 2e-4 < window:
-            window = gap_here + 2e-4
-        k0 = _lower_bound(rail_y, py - window)
-        k1 = _lower_bound(rail_y, py + window)
-        if k1 >= m:
-            k1 = m - 1
-        if k0 > k1:
-            continue
-        # closest rail sample: a coarse pass every COARSE samples, then the fine samples
-        # around the coarse winner (the distance is unimodal on that scale)
-        best = np.inf
-        best_k = -1
-        for k in range(k0, k1 + 1, COARSE):
-            d2 = (py - rail_y[k]) ** 2 + (pz - rail_z[k]) ** 2
-            if d2 < best:
-                best = d2
-                best_k = k
-        f0 = max(k0, best_k - COARSE)
-        f1 = min(k1, best_k + COARSE)
-        for k in range(f0, f1 + 1):
-            d2 = (py - rail_y[k]) ** 2 + (pz - rail_z[k]) ** 2
-            if d2 < best:
-                best = d2
-                best_k = k
-        if best_k < 0 or best > (2.0 * SEARCH_WINDOW) ** 2:
-            continue
-        # refine on the neighbouring segment that the point projects onto
-        k = best_k
-        t_best = 0.0
-        k_seg = k
-        for kk in (k - 1, k):
-            if kk < 0 or kk + 1 >= m:
-                continue
-            sy = rail_y[kk + 1] - rail_y[kk]
-            sz = rail_z[kk + 1] - rail_z[kk]
-            ll = sy * sy + sz * sz
-            if ll <= 0.0:
-                continue
-            t = ((py - rail_y[kk]) * sy + (pz - rail_z[kk]) * sz) / ll
-            if 0.0 <= t <= 1.0:
-                qy = rail_y[kk] + t * sy
-                qz = rail_z[kk] + t * sz
-                d2 = (py - qy) ** 2 + (pz - qz) ** 2
-                if d2 <= best:
-                    best = d2
-                    k_seg = kk
-                    t_best = t
-        if t_best == 0.0:
-            k_seg = k
-        k_next = min(k_seg + 1, m - 1)
-        ny = rail_normal_y[k_seg] + t_best * (rail_normal_y[k_next] - rail_normal_y[k_seg])
-        nz = rail_normal_z[k_seg] + t_best * (rail_normal_z[k_next] - rail_normal_z[k_seg])
-        norm = np.sqrt(ny * ny + nz * nz)
-        qy = rail_y[k_seg] + t_best * (rail_y[k_next] - rail_y[k_seg])
-        qz = rail_z[k_seg] + t_best * (rail_z[k_next] - rail_z[k_seg])
-        distance[j] = ((py - qy) * ny + (pz - qz) * nz) / norm
-        rail_index[j] = k_seg
-        rail_t[j] = t_best
-    # 3. patches: the separate valleys (local minima) of the normal gap along the wheel
+    _normal_gaps(
+        tilt,
+        h0,
+        Y,
+        Z,
+        vertical_gap,
+        wheel_normal_y,
+        wheel_normal_z,
+        rail_y,
+        rail_z,
+        rail_normal_y,
+        rail_normal_z,
+        distance,
+        rail_index,
+        rail_t,
+    )
+    # patches: the separate valleys (local minima) of the normal gap along the wheel
     valley_index = np.empty(N_SLOTS, dtype=np.int64)
     valley_rise = np.empty(N_SLOTS)
     valley_share = np.empty(N_SLOTS)
@@ -419,7 +364,7 @@ def wheel_on_rail(
     n_valleys = _gap_valleys(
         distance, valley_index, valley_rise, valley_share, valley_link, valley_region
     )
-    # 4. each valley's quantities, then its slot: the slot that held the nearest valley at the
+    # each valley's quantities, then its slot: the slot that held the nearest valley at the
     # reference node, so that a patch keeps its slot across the table, else a free one
     found = np.empty((N_SLOTS, N_QUANTITIES))
     found_centre = np.empty(N_SLOTS)
@@ -455,9 +400,164 @@ def wheel_on_rail(
         out,
         centre_out,
     )
-    # The vertical gap above was minimised over the samples only; the refined normal clearance
-    # of the touching candidate is a little off zero. Move the wheel along the vertical so that
-    # it is exactly zero, and shift every candidate's clearance by the same motion.
+    return _settle_touching(h0, out)
+
+
+@kernel
+def _place_wheel(
+    u,
+    tilt,
+    yaw,
+    taping_half_distance,
+    nominal_radius,
+    wheel_y,
+    wheel_z,
+    wheel_normal_y,
+    wheel_normal_z,
+    rail_y,
+    rail_z,
+    Y,
+    Z,
+    vertical_gap,
+    lead,
+):
+    """The yawed wheel's envelope, tilted, with its taping point at (u, 0): each sample's
+    position (``Y``, ``Z``), vertical gap to the rail and contact lead; returns the rigid
+    contact height h0 (the height that closes the lowest vertical gap, over the samples)."""
+    c = np.cos(tilt)
+    s = np.sin(tilt)
+    lowest = np.inf
+    for j in range(wheel_y.size):
+        y_env, z_env, lead[j] = yawed_envelope(
+            wheel_y,
+            wheel_z,
+            wheel_normal_y,
+            wheel_normal_z,
+            yaw,
+            taping_half_distance,
+            nominal_radius,
+            j,
+        )
+        Y[j] = u + c * y_env - s * z_env
+        Z[j] = s * y_env + c * z_env
+        vertical_gap[j] = Z[j] - _rail_height(rail_y, rail_z, Y[j])
+        if vertical_gap[j] < lowest:
+            lowest = vertical_gap[j]
+    return -lowest
+
+
+@kernel
+def _normal_gaps(
+    tilt,
+    h0,
+    Y,
+    Z,
+    vertical_gap,
+    wheel_normal_y,
+    wheel_normal_z,
+    rail_y,
+    rail_z,
+    rail_normal_y,
+    rail_normal_z,
+    distance,
+    rail_index,
+    rail_t,
+):
+    """Signed normal distance to the rail of each candidate wheel point at h0 (``distance``,
+    inf where it is no candidate) and the rail point it projects onto (segment ``rail_index``
+    at parameter ``rail_t``)."""
+    c = np.cos(tilt)
+    s = np.sin(tilt)
+    for j in range(Y.size):
+        # steep wheel points (flanks, back) are candidates whatever their vertical gap
+        steep = abs(c * wheel_normal_y[j] - s * wheel_normal_z[j]) > 0.3
+        gap_here = vertical_gap[j] + h0
+        if not (gap_here < CANDIDATE_GAP or steep):
+            continue
+        # the rail point right below is gap_here away, so the closest one is no farther
+        # laterally than that (plus a sample): a narrow window for the tread, wide for flanks
+        window = SEARCH_WINDOW
+        if gap_here >= 0.0 and gap_here + 2e-4 < window:
+            window = gap_here + 2e-4
+        found, d, k_seg, t_best = _closest_rail_point(
+            Y[j], Z[j] + h0, window, rail_y, rail_z, rail_normal_y, rail_normal_z
+        )
+        if found:
+            distance[j] = d
+            rail_index[j] = k_seg
+            rail_t[j] = t_best
+
+
+@kernel
+def _closest_rail_point(py, pz, window, rail_y, rail_z, rail_normal_y, rail_normal_z):
+    """(found, signed normal distance, segment, parameter) of the rail point closest to the
+    wheel point (py, pz) within ``window`` laterally; not found beyond 2 SEARCH_WINDOW."""
+    m = rail_y.size
+    k0 = _lower_bound(rail_y, py - window)
+    k1 = _lower_bound(rail_y, py + window)
+    if k1 >= m:
+        k1 = m - 1
+    if k0 > k1:
+        return False, 0.0, 0, 0.0
+    # closest rail sample: a coarse pass every COARSE samples, then the fine samples
+    # around the coarse winner (the distance is unimodal on that scale)
+    best = np.inf
+    best_k = -1
+    for k in range(k0, k1 + 1, COARSE):
+        d2 = (py - rail_y[k]) ** 2 + (pz - rail_z[k]) ** 2
+        if d2 < best:
+            best = d2
+            best_k = k
+    f0 = max(k0, best_k - COARSE)
+    f1 = min(k1, best_k + COARSE)
+    for k in range(f0, f1 + 1):
+        d2 = (py - rail_y[k]) ** 2 + (pz - rail_z[k]) ** 2
+        if d2 < best:
+            best = d2
+            best_k = k
+    if best_k < 0 or best > (2.0 * SEARCH_WINDOW) ** 2:
+        return False, 0.0, 0, 0.0
+    # refine on the neighbouring segment that the point projects onto
+    k = best_k
+    t_best = 0.0
+    k_seg = k
+    for kk in (k - 1, k):
+        if kk < 0 or kk + 1 >= m:
+            continue
+        sy = rail_y[kk + 1] - rail_y[kk]
+        sz = rail_z[kk + 1] - rail_z[kk]
+        ll = sy * sy + sz * sz
+        if ll <= 0.0:
+            continue
+        t = ((py - rail_y[kk]) * sy + (pz - rail_z[kk]) * sz) / ll
+        if 0.0 <= t <= 1.0:
+            qy = rail_y[kk] + t * sy
+            qz = rail_z[kk] + t * sz
+            d2 = (py - qy) ** 2 + (pz - qz) ** 2
+            if d2 <= best:
+                best = d2
+                k_seg = kk
+                t_best = t
+    if t_best == 0.0:
+        k_seg = k
+    k_next = min(k_seg + 1, m - 1)
+    ny = rail_normal_y[k_seg] + t_best * (rail_normal_y[k_next] - rail_normal_y[k_seg])
+    nz = rail_normal_z[k_seg] + t_best * (rail_normal_z[k_next] - rail_normal_z[k_seg])
+    norm = np.sqrt(ny * ny + nz * nz)
+    qy = rail_y[k_seg] + t_best * (rail_y[k_next] - rail_y[k_seg])
+    qz = rail_z[k_seg] + t_best * (rail_z[k_next] - rail_z[k_seg])
+    return True, ((py - qy) * ny + (pz - qz) * nz) / norm, k_seg, t_best
+
+
+@kernel
+def _settle_touching(h0, out):
+    """h0 with the touching candidate's clearance exactly zero, and ``out``'s clearances moved
+    with it.
+
+    The vertical gap that gave h0 was minimised over the samples only; the refined normal
+    clearance of the touching candidate is a little off zero. The wheel moves along the
+    vertical so that it is exactly zero, and every candidate's clearance by the same motion.
+    """
     touching = 0
     for slot in range(1, N_SLOTS):
         if out[slot, Q_CLEARANCE] < out[touching, Q_CLEARANCE]:
@@ -485,10 +585,41 @@ def _gap_valleys(distance, valley_index, valley_rise, valley_share, valley_link,
     slot matching: REGION_DEPTH above the floor, but not over its ridges) and returns their
     number: at most N_SLOTS.
     """
-    n = distance.size
     floor = np.empty(MAX_VALLEYS, dtype=np.int64)
     depth = np.empty(MAX_VALLEYS)
     ridge = np.empty(MAX_VALLEYS)  # ridge[k]: the highest gap between valley k and k + 1
+    count = _sampled_valleys(distance, floor, depth, ridge)
+    count = _merge_shallow_valleys(floor, depth, ridge, count)
+    rise_of = np.empty(MAX_VALLEYS)
+    parent_of = np.empty(MAX_VALLEYS, dtype=np.int64)
+    below_of = np.empty(MAX_VALLEYS)
+    _valley_parents(depth, ridge, count, rise_of, parent_of, below_of)
+    share_of = np.zeros(MAX_VALLEYS)
+    link_of = np.zeros(MAX_VALLEYS, dtype=np.int64)  # 1: the rise is towards the parent
+    _ridge_shares(parent_of, below_of, count, rise_of, share_of, link_of)
+    region_of = np.empty(MAX_VALLEYS)
+    for v in range(count):
+        region_of[v] = depth[v] + REGION_DEPTH
+        if v > 0:
+            region_of[v] = min(region_of[v], ridge[v - 1])
+        if v < count - 1:
+            region_of[v] = min(region_of[v], ridge[v])
+    count = _keep_strongest_valleys(floor, depth, rise_of, share_of, link_of, region_of, count)
+    for v in range(count):
+        valley_index[v] = floor[v]
+        valley_rise[v] = rise_of[v]
+        valley_share[v] = share_of[v]
+        valley_link[v] = link_of[v]
+        valley_region[v] = region_of[v]
+    return count
+
+
+@kernel
+def _sampled_valleys(distance, floor, depth, ridge):
+    """The floors of the gap along the wheel samples (``floor``: sample, ``depth``: gap) and
+    the highest gap between neighbouring floors (``ridge``, inf across a non-candidate);
+    returns their number, at most MAX_VALLEYS."""
+    n = distance.size
     count = 0
     highest = -np.inf  # highest gap since the last floor (inf across a non-candidate)
     for j in range(n):
@@ -516,9 +647,14 @@ def _gap_valleys(distance, valley_index, valley_rise, valley_share, valley_link,
         depth[count] = d
         count += 1
         highest = d
-    # merge each valley whose ridge to a neighbour rises less than MERGE_RIDGE above its floor
-    # into that neighbour (the lower pair first): it is part of the other's contact region at
-    # any working approach
+    return count
+
+
+@kernel
+def _merge_shallow_valleys(floor, depth, ridge, count):
+    """Merge each valley whose ridge to a neighbour rises less than MERGE_RIDGE above its floor
+    into that neighbour (the lower pair first): it is part of the other's contact region at
+    any working approach. Returns the number of valleys left."""
     while count > 1:
         lowest = np.inf
         k_low = -1
@@ -539,13 +675,16 @@ def _gap_valleys(distance, valley_index, valley_rise, valley_share, valley_link,
         for k in range(drop, count - 2):
             ridge[k] = ridge[k + 1]
         count -= 1
-    # rise (prominence): the climb from each floor to the ridge towards the nearest deeper
-    # valley on either side, the lower of the two (inf for the deepest): once the approach
-    # floods that ridge the two regions are one (merge tree of the interpenetration). That
-    # deeper valley is the parent, ``below`` how much deeper it is.
-    rise_of = np.empty(MAX_VALLEYS)
-    parent_of = np.empty(MAX_VALLEYS, dtype=np.int64)
-    below_of = np.empty(MAX_VALLEYS)
+    return count
+
+
+@kernel
+def _valley_parents(depth, ridge, count, rise_of, parent_of, below_of):
+    """Rise (prominence): the climb from each floor to the ridge towards the nearest deeper
+    valley on either side, the lower of the two (inf for the deepest): once the approach
+    floods that ridge the two regions are one (merge tree of the interpenetration). That
+    deeper valley is the parent (``parent_of``, -1 for none), ``below_of`` how much deeper it
+    is."""
     for v in range(count):
         prominence = np.inf
         parent = -1
@@ -567,17 +706,22 @@ def _gap_valleys(distance, valley_index, valley_rise, valley_share, valley_link,
         rise_of[v] = prominence
         parent_of[v] = parent
         below_of[v] = depth[v] - depth[parent] if parent >= 0 else np.inf
-    # share of the interpenetration above that ridge which a valley leaves to the other one:
-    # all of it for a valley well above its parent (the parent's floor carries the joined
-    # region), half of it for two floors level (so nothing jumps when their depths cross),
-    # smoothstep over LEVEL_BAND in between, and all of it again as the ridge sinks to the
-    # build-time merge (so the merge is continuous; the price: where two floors whose ridge
-    # rises less than 2 MERGE_RIDGE cross in depth, the shares jump); the parent-less
-    # (deepest) valley leaves its most level child the complement, over the same ridge (rise
-    # measured from its own floor), so
-    # the shares of a pair always add up to one: nothing counted twice, nothing lost
-    share_of = np.zeros(MAX_VALLEYS)
-    link_of = np.zeros(MAX_VALLEYS, dtype=np.int64)  # 1: the rise is towards the parent
+
+
+@kernel
+def _ridge_shares(parent_of, below_of, count, rise_of, share_of, link_of):
+    """Share of the interpenetration above its ridge which a valley leaves to the other one.
+
+    All of it for a valley well above its parent (the parent's floor carries the joined
+    region), half of it for two floors level (so nothing jumps when their depths cross),
+    smoothstep over LEVEL_BAND in between, and all of it again as the ridge sinks to the
+    build-time merge (so the merge is continuous; the price: where two floors whose ridge
+    rises less than 2 MERGE_RIDGE cross in depth, the shares jump); the parent-less (deepest)
+    valley leaves its most level child the complement, over the same ridge (its ``rise_of``
+    becomes that ridge's rise from its own floor), so the shares of a pair always add up to
+    one: nothing counted twice, nothing lost. ``link_of``: 1 where the rise is towards the
+    parent.
+    """
     for v in range(count):
         if parent_of[v] >= 0:
             # a valley about to be merged (rise towards MERGE_RIDGE) leaves everything to its
@@ -595,17 +739,15 @@ def _gap_valleys(distance, valley_index, valley_rise, valley_share, valley_link,
         if child >= 0:
             rise_of[v] = rise_of[child] + below_of[child]
             share_of[v] = 1.0 - share_of[child]
-    region_of = np.empty(MAX_VALLEYS)
-    for v in range(count):
-        region_of[v] = depth[v] + REGION_DEPTH
-        if v > 0:
-            region_of[v] = min(region_of[v], ridge[v - 1])
-        if v < count - 1:
-            region_of[v] = min(region_of[v], ridge[v])
-    # at most N_SLOTS valleys: the ones that can carry least go, i.e. the smallest of the
-    # penetration their patch can reach (its rise, for a valley that leaves all above its
-    # ridge to its parent) and the approach left before they come within reach (a valley
-    # farther than LOOKUP_FAR_CLEARANCE from the rail carries nothing)
+
+
+@kernel
+def _keep_strongest_valleys(floor, depth, rise_of, share_of, link_of, region_of, count):
+    """At most N_SLOTS valleys: the ones that can carry least go, i.e. the smallest of the
+    penetration their patch can reach (its rise, for a valley that leaves all above its
+    ridge to its parent) and the approach left before they come within reach (a valley
+    farther than LOOKUP_FAR_CLEARANCE from the rail carries nothing). Returns the number
+    kept."""
     while count > N_SLOTS:
         worst = 0
         worst_score = np.inf
@@ -623,12 +765,6 @@ def _gap_valleys(distance, valley_index, valley_rise, valley_share, valley_link,
             link_of[k] = link_of[k + 1]
             region_of[k] = region_of[k + 1]
         count -= 1
-    for v in range(count):
-        valley_index[v] = floor[v]
-        valley_rise[v] = rise_of[v]
-        valley_share[v] = share_of[v]
-        valley_link[v] = link_of[v]
-        valley_region[v] = region_of[v]
     return count
 
 
@@ -921,18 +1057,7 @@ def _build_table(
                     refs[1, 0], refs[1, 1], refs[1, 2] = i, k_tilt, m
                     refs[2, 0], refs[2, 1], refs[2, 2] = i - 1, k, m
                 refs[0, 0], refs[0, 1], refs[0, 2] = (i if m > 0 else -1), k, m - 1
-                for r in range(3):
-                    i_ref, k_ref, m_ref = refs[r, 0], refs[r, 1], refs[r, 2]
-                    exists = i_ref >= 0
-                    for slot in range(N_SLOTS):
-                        for q in range(N_QUANTITIES):
-                            if exists:
-                                reference[r, slot, q] = values[slot, q, i_ref, k_ref, m_ref]
-                            else:
-                                reference[r, slot, q] = FAR_CLEARANCE if q == Q_CLEARANCE else 0.0
-                        reference_centre[r, slot] = (
-                            centres[slot, i_ref, k_ref, m_ref] if exists else 0.0
-                        )
+                _load_references(values, centres, refs, reference, reference_centre)
                 height[i, k, m] = wheel_on_rail(
                     u_grid[i],
                     tilt_grid[k],
@@ -958,6 +1083,23 @@ def _build_table(
                     for q in range(N_QUANTITIES):
                         values[slot, q, i, k, m] = out[slot, q]
     return values, height, centres
+
+
+@kernel
+def _load_references(values, centres, refs, reference, reference_centre):
+    """The candidates and region centres of the reference nodes ``refs`` (rows of (u, tilt,
+    yaw) indices; u index -1: no such node, all slots empty) into ``reference`` and
+    ``reference_centre`` (see :func:`wheel_on_rail`)."""
+    for r in range(refs.shape[0]):
+        i_ref, k_ref, m_ref = refs[r, 0], refs[r, 1], refs[r, 2]
+        exists = i_ref >= 0
+        for slot in range(N_SLOTS):
+            for q in range(N_QUANTITIES):
+                if exists:
+                    reference[r, slot, q] = values[slot, q, i_ref, k_ref, m_ref]
+                else:
+                    reference[r, slot, q] = FAR_CLEARANCE if q == Q_CLEARANCE else 0.0
+            reference_centre[r, slot] = centres[slot, i_ref, k_ref, m_ref] if exists else 0.0
 
 
 @kernel
