@@ -279,16 +279,8 @@ def wheel_on_rail(
     yaw,
     taping_half_distance,
     nominal_radius,
-    wheel_y,
-    wheel_z,
-    wheel_normal_y,
-    wheel_normal_z,
-    wheel_curvature,
-    rail_y,
-    rail_z,
-    rail_normal_y,
-    rail_normal_z,
-    rail_curvature,
+    wheel,
+    rail,
     reference,
     reference_centre,
     out,
@@ -299,8 +291,9 @@ def wheel_on_rail(
     ``u``: lateral position of the wheel's (unyawed) taping point in the rail's canonical
     coordinates [m]; ``tilt``: rotation of the wheel profile about its taping point [rad];
     ``yaw``: yaw of the axle relative to the rail, canonical sense (see ``yawed_envelope``;
-    ``taping_half_distance`` d places the wheel on its axle) [rad]. Wheel and rail arrays are
-    the canonical samples (rail shifted so that its gauge point is at y = 0).
+    ``taping_half_distance`` d places the wheel on its axle) [rad]. ``wheel`` and ``rail``:
+    the canonical samples (rail shifted so that its gauge point is at y = 0) as the tuple
+    (y, z, normal_y, normal_z, convex_curvature) of arrays (``_SideModel.kernel_args``).
     ``reference`` (R x N_SLOTS x N_QUANTITIES) and ``reference_centre`` (R x N_SLOTS):
     candidates and region centres of neighbouring table nodes (in order of precedence), whose
     slots the valleys found here keep (all clearances FAR_CLEARANCE: no such node).
@@ -314,47 +307,19 @@ def wheel_on_rail(
     and put them into their slots (:func:`_assign_slots`), then settle the touching patch at
     zero clearance (:func:`_settle_touching`).
     """
+    wheel_y = wheel[0]
     n = wheel_y.size
     Y = np.empty(n)
     Z = np.empty(n)
     vertical_gap = np.empty(n)
     lead = np.empty(n)
     h0 = _place_wheel(
-        u,
-        tilt,
-        yaw,
-        taping_half_distance,
-        nominal_radius,
-        wheel_y,
-        wheel_z,
-        wheel_normal_y,
-        wheel_normal_z,
-        rail_y,
-        rail_z,
-        Y,
-        Z,
-        vertical_gap,
-        lead,
+        u, tilt, yaw, taping_half_distance, nominal_radius, wheel, rail, Y, Z, vertical_gap, lead
     )
     distance = np.full(n, np.inf)
     rail_index = np.zeros(n, dtype=np.int64)
     rail_t = np.zeros(n)
-    _normal_gaps(
-        tilt,
-        h0,
-        Y,
-        Z,
-        vertical_gap,
-        wheel_normal_y,
-        wheel_normal_z,
-        rail_y,
-        rail_z,
-        rail_normal_y,
-        rail_normal_z,
-        distance,
-        rail_index,
-        rail_t,
-    )
+    _normal_gaps(tilt, h0, Y, Z, vertical_gap, wheel, rail, distance, rail_index, rail_t)
     # patches: the separate valleys (local minima) of the normal gap along the wheel
     valley_index = np.empty(N_SLOTS, dtype=np.int64)
     valley_rise = np.empty(N_SLOTS)
@@ -379,15 +344,9 @@ def wheel_on_rail(
             rail_index,
             rail_t,
             nominal_radius,
-            wheel_y,
-            wheel_z,
-            wheel_normal_z,
-            wheel_curvature,
+            wheel,
+            rail,
             lead,
-            rail_y,
-            rail_normal_y,
-            rail_normal_z,
-            rail_curvature,
             found[v],
         )
     _assign_slots(
@@ -405,25 +364,13 @@ def wheel_on_rail(
 
 @kernel
 def _place_wheel(
-    u,
-    tilt,
-    yaw,
-    taping_half_distance,
-    nominal_radius,
-    wheel_y,
-    wheel_z,
-    wheel_normal_y,
-    wheel_normal_z,
-    rail_y,
-    rail_z,
-    Y,
-    Z,
-    vertical_gap,
-    lead,
+    u, tilt, yaw, taping_half_distance, nominal_radius, wheel, rail, Y, Z, vertical_gap, lead
 ):
     """The yawed wheel's envelope, tilted, with its taping point at (u, 0): each sample's
     position (``Y``, ``Z``), vertical gap to the rail and contact lead; returns the rigid
     contact height h0 (the height that closes the lowest vertical gap, over the samples)."""
+    wheel_y, wheel_z, wheel_normal_y, wheel_normal_z, _ = wheel
+    rail_y, rail_z = rail[0], rail[1]
     c = np.cos(tilt)
     s = np.sin(tilt)
     lowest = np.inf
@@ -447,25 +394,11 @@ def _place_wheel(
 
 
 @kernel
-def _normal_gaps(
-    tilt,
-    h0,
-    Y,
-    Z,
-    vertical_gap,
-    wheel_normal_y,
-    wheel_normal_z,
-    rail_y,
-    rail_z,
-    rail_normal_y,
-    rail_normal_z,
-    distance,
-    rail_index,
-    rail_t,
-):
+def _normal_gaps(tilt, h0, Y, Z, vertical_gap, wheel, rail, distance, rail_index, rail_t):
     """Signed normal distance to the rail of each candidate wheel point at h0 (``distance``,
     inf where it is no candidate) and the rail point it projects onto (segment ``rail_index``
     at parameter ``rail_t``)."""
+    wheel_normal_y, wheel_normal_z = wheel[2], wheel[3]
     c = np.cos(tilt)
     s = np.sin(tilt)
     for j in range(Y.size):
@@ -479,9 +412,7 @@ def _normal_gaps(
         window = SEARCH_WINDOW
         if gap_here >= 0.0 and gap_here + 2e-4 < window:
             window = gap_here + 2e-4
-        found, d, k_seg, t_best = _closest_rail_point(
-            Y[j], Z[j] + h0, window, rail_y, rail_z, rail_normal_y, rail_normal_z
-        )
+        found, d, k_seg, t_best = _closest_rail_point(Y[j], Z[j] + h0, window, rail)
         if found:
             distance[j] = d
             rail_index[j] = k_seg
@@ -489,9 +420,10 @@ def _normal_gaps(
 
 
 @kernel
-def _closest_rail_point(py, pz, window, rail_y, rail_z, rail_normal_y, rail_normal_z):
+def _closest_rail_point(py, pz, window, rail):
     """(found, signed normal distance, segment, parameter) of the rail point closest to the
     wheel point (py, pz) within ``window`` laterally; not found beyond 2 SEARCH_WINDOW."""
+    rail_y, rail_z, rail_normal_y, rail_normal_z, _ = rail
     m = rail_y.size
     k0 = _lower_bound(rail_y, py - window)
     k1 = _lower_bound(rail_y, py + window)
@@ -821,21 +753,17 @@ def _valley_quantities(
     rail_index,
     rail_t,
     nominal_radius,
-    wheel_y,
-    wheel_z,
-    wheel_normal_z,
-    wheel_curvature,
+    wheel,
+    rail,
     lead,
-    rail_y,
-    rail_normal_y,
-    rail_normal_z,
-    rail_curvature,
     row,
 ):
     """The Q_* quantities of the valley whose floor is wheel sample ``j_min`` into ``row``
     (``rise``, ``share``, ``link``: its ridge rise from the samples, the share it leaves above
     that ridge, 1 if the ridge is towards its parent: see ``_gap_valleys``; ``lead``: each
     wheel sample's contact lead on the yawed wheel)."""
+    wheel_y, wheel_z, _, wheel_normal_z, wheel_curvature = wheel
+    rail_y, _, rail_normal_y, rail_normal_z, rail_curvature = rail
     n = distance.size
     m = rail_y.size
     best = distance[j_min]
@@ -1010,16 +938,8 @@ def _build_table(
     yaw_grid,
     taping_half_distance,
     nominal_radius,
-    wheel_y,
-    wheel_z,
-    wheel_normal_y,
-    wheel_normal_z,
-    wheel_curvature,
-    rail_y,
-    rail_z,
-    rail_normal_y,
-    rail_normal_z,
-    rail_curvature,
+    wheel,
+    rail,
 ):
     # Serial: with ``parallel=True`` and prange the build took 0.61 s instead of 0.58 s on this
     # 2-core machine and compiling it 6.5 s instead of 5.1 s; the tables are kept on disk anyway.
@@ -1064,16 +984,8 @@ def _build_table(
                     yaw_grid[m],
                     taping_half_distance,
                     nominal_radius,
-                    wheel_y,
-                    wheel_z,
-                    wheel_normal_y,
-                    wheel_normal_z,
-                    wheel_curvature,
-                    rail_y,
-                    rail_z,
-                    rail_normal_y,
-                    rail_normal_z,
-                    rail_curvature,
+                    wheel,
+                    rail,
                     reference,
                     reference_centre,
                     out,
@@ -1370,20 +1282,15 @@ class _SideModel:
             return PART_TREAD
         return PART_FLANGE if wheel_y >= self.flange_tip_y else PART_BACK
 
-    def kernel_args(self) -> tuple:
-        w, r = self.wheel_samples, self.rail_samples
-        return (
-            w.y,
-            w.z,
-            w.normal_y,
-            w.normal_z,
-            w.convex_curvature,
-            r.y,
-            r.z,
-            r.normal_y,
-            r.normal_z,
-            r.convex_curvature,
-        )
+    def kernel_args(self) -> tuple[tuple[np.ndarray, ...], tuple[np.ndarray, ...]]:
+        """(wheel, rail): each the samples' (y, z, normal_y, normal_z, convex_curvature)."""
+        return _kernel_samples(self.wheel_samples), _kernel_samples(self.rail_samples)
+
+
+def _kernel_samples(samples: ProfileSamples) -> tuple[np.ndarray, ...]:
+    return (
+        samples.y, samples.z, samples.normal_y, samples.normal_z, samples.convex_curvature
+    )
 
 
 @dataclass
