@@ -198,7 +198,18 @@ MAX_VALLEYS = 32
 # ----------------------------------------------------------------------------------------------
 # numba kernels
 # ----------------------------------------------------------------------------------------------
-@kernel
+# The functions of the table build that Python never calls (only wheel_on_rail, _build_table
+# and their steps do) are compiled without a CPython wrapper and without a cache entry of their
+# own (the cached callers hold their code): splitting the build into readable steps then costs
+# no compile time (CPU time of a first table build with an empty numba cache: 10.5 s before
+# the split, 9.9 s after it).
+#: for a step that allocates nothing (as ``@kernel``, without numba's runtime)
+_table_step = numba.njit(_nrt=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+#: for a step that allocates its work arrays
+_table_step_nrt = numba.njit(no_cpython_wrapper=True, no_cfunc_wrapper=True)
+
+
+@_table_step
 def _rail_height(rail_y, rail_z, y):
     """Rail surface height below lateral position y (linear interpolation; -inf outside)."""
     n = rail_y.size
@@ -218,7 +229,7 @@ def _rail_height(rail_y, rail_z, y):
     return rail_z[lo] + t * (rail_z[hi] - rail_z[lo])
 
 
-@kernel
+@_table_step
 def _lower_bound(values, x):
     """First index i with values[i] >= x (values non-decreasing)."""
     lo, hi = 0, values.size
@@ -231,7 +242,7 @@ def _lower_bound(values, x):
     return lo
 
 
-@kernel
+@_table_step
 def yawed_envelope(
     wheel_y, wheel_z, wheel_normal_y, wheel_normal_z, yaw, taping_half_distance, nominal_radius, j
 ):
@@ -362,7 +373,7 @@ def wheel_on_rail(
     return _settle_touching(h0, out)
 
 
-@kernel
+@_table_step
 def _place_wheel(
     u, tilt, yaw, taping_half_distance, nominal_radius, wheel, rail, Y, Z, vertical_gap, lead
 ):
@@ -393,12 +404,15 @@ def _place_wheel(
     return -lowest
 
 
-@kernel
+@_table_step
 def _normal_gaps(tilt, h0, Y, Z, vertical_gap, wheel, rail, distance, rail_index, rail_t):
     """Signed normal distance to the rail of each candidate wheel point at h0 (``distance``,
     inf where it is no candidate) and the rail point it projects onto (segment ``rail_index``
-    at parameter ``rail_t``)."""
+    at parameter ``rail_t``). The closest-point search is written out in the loop over the
+    wheel samples: as a function of its own it made the table build 13 % slower."""
     wheel_normal_y, wheel_normal_z = wheel[2], wheel[3]
+    rail_y, rail_z, rail_normal_y, rail_normal_z, _ = rail
+    m = rail_y.size
     c = np.cos(tilt)
     s = np.sin(tilt)
     for j in range(Y.size):
@@ -407,81 +421,72 @@ def _normal_gaps(tilt, h0, Y, Z, vertical_gap, wheel, rail, distance, rail_index
         gap_here = vertical_gap[j] + h0
         if not (gap_here < CANDIDATE_GAP or steep):
             continue
+        py = Y[j]
+        pz = Z[j] + h0
         # the rail point right below is gap_here away, so the closest one is no farther
         # laterally than that (plus a sample): a narrow window for the tread, wide for flanks
         window = SEARCH_WINDOW
         if gap_here >= 0.0 and gap_here + 2e-4 < window:
             window = gap_here + 2e-4
-        found, d, k_seg, t_best = _closest_rail_point(Y[j], Z[j] + h0, window, rail)
-        if found:
-            distance[j] = d
-            rail_index[j] = k_seg
-            rail_t[j] = t_best
-
-
-@kernel
-def _closest_rail_point(py, pz, window, rail):
-    """(found, signed normal distance, segment, parameter) of the rail point closest to the
-    wheel point (py, pz) within ``window`` laterally; not found beyond 2 SEARCH_WINDOW."""
-    rail_y, rail_z, rail_normal_y, rail_normal_z, _ = rail
-    m = rail_y.size
-    k0 = _lower_bound(rail_y, py - window)
-    k1 = _lower_bound(rail_y, py + window)
-    if k1 >= m:
-        k1 = m - 1
-    if k0 > k1:
-        return False, 0.0, 0, 0.0
-    # closest rail sample: a coarse pass every COARSE samples, then the fine samples
-    # around the coarse winner (the distance is unimodal on that scale)
-    best = np.inf
-    best_k = -1
-    for k in range(k0, k1 + 1, COARSE):
-        d2 = (py - rail_y[k]) ** 2 + (pz - rail_z[k]) ** 2
-        if d2 < best:
-            best = d2
-            best_k = k
-    f0 = max(k0, best_k - COARSE)
-    f1 = min(k1, best_k + COARSE)
-    for k in range(f0, f1 + 1):
-        d2 = (py - rail_y[k]) ** 2 + (pz - rail_z[k]) ** 2
-        if d2 < best:
-            best = d2
-            best_k = k
-    if best_k < 0 or best > (2.0 * SEARCH_WINDOW) ** 2:
-        return False, 0.0, 0, 0.0
-    # refine on the neighbouring segment that the point projects onto
-    k = best_k
-    t_best = 0.0
-    k_seg = k
-    for kk in (k - 1, k):
-        if kk < 0 or kk + 1 >= m:
+        k0 = _lower_bound(rail_y, py - window)
+        k1 = _lower_bound(rail_y, py + window)
+        if k1 >= m:
+            k1 = m - 1
+        if k0 > k1:
             continue
-        sy = rail_y[kk + 1] - rail_y[kk]
-        sz = rail_z[kk + 1] - rail_z[kk]
-        ll = sy * sy + sz * sz
-        if ll <= 0.0:
-            continue
-        t = ((py - rail_y[kk]) * sy + (pz - rail_z[kk]) * sz) / ll
-        if 0.0 <= t <= 1.0:
-            qy = rail_y[kk] + t * sy
-            qz = rail_z[kk] + t * sz
-            d2 = (py - qy) ** 2 + (pz - qz) ** 2
-            if d2 <= best:
+        # closest rail sample: a coarse pass every COARSE samples, then the fine samples
+        # around the coarse winner (the distance is unimodal on that scale)
+        best = np.inf
+        best_k = -1
+        for k in range(k0, k1 + 1, COARSE):
+            d2 = (py - rail_y[k]) ** 2 + (pz - rail_z[k]) ** 2
+            if d2 < best:
                 best = d2
-                k_seg = kk
-                t_best = t
-    if t_best == 0.0:
+                best_k = k
+        f0 = max(k0, best_k - COARSE)
+        f1 = min(k1, best_k + COARSE)
+        for k in range(f0, f1 + 1):
+            d2 = (py - rail_y[k]) ** 2 + (pz - rail_z[k]) ** 2
+            if d2 < best:
+                best = d2
+                best_k = k
+        if best_k < 0 or best > (2.0 * SEARCH_WINDOW) ** 2:
+            continue
+        # refine on the neighbouring segment that the point projects onto
+        k = best_k
+        t_best = 0.0
         k_seg = k
-    k_next = min(k_seg + 1, m - 1)
-    ny = rail_normal_y[k_seg] + t_best * (rail_normal_y[k_next] - rail_normal_y[k_seg])
-    nz = rail_normal_z[k_seg] + t_best * (rail_normal_z[k_next] - rail_normal_z[k_seg])
-    norm = np.sqrt(ny * ny + nz * nz)
-    qy = rail_y[k_seg] + t_best * (rail_y[k_next] - rail_y[k_seg])
-    qz = rail_z[k_seg] + t_best * (rail_z[k_next] - rail_z[k_seg])
-    return True, ((py - qy) * ny + (pz - qz) * nz) / norm, k_seg, t_best
+        for kk in (k - 1, k):
+            if kk < 0 or kk + 1 >= m:
+                continue
+            sy = rail_y[kk + 1] - rail_y[kk]
+            sz = rail_z[kk + 1] - rail_z[kk]
+            ll = sy * sy + sz * sz
+            if ll <= 0.0:
+                continue
+            t = ((py - rail_y[kk]) * sy + (pz - rail_z[kk]) * sz) / ll
+            if 0.0 <= t <= 1.0:
+                qy = rail_y[kk] + t * sy
+                qz = rail_z[kk] + t * sz
+                d2 = (py - qy) ** 2 + (pz - qz) ** 2
+                if d2 <= best:
+                    best = d2
+                    k_seg = kk
+                    t_best = t
+        if t_best == 0.0:
+            k_seg = k
+        k_next = min(k_seg + 1, m - 1)
+        ny = rail_normal_y[k_seg] + t_best * (rail_normal_y[k_next] - rail_normal_y[k_seg])
+        nz = rail_normal_z[k_seg] + t_best * (rail_normal_z[k_next] - rail_normal_z[k_seg])
+        norm = np.sqrt(ny * ny + nz * nz)
+        qy = rail_y[k_seg] + t_best * (rail_y[k_next] - rail_y[k_seg])
+        qz = rail_z[k_seg] + t_best * (rail_z[k_next] - rail_z[k_seg])
+        distance[j] = ((py - qy) * ny + (pz - qz) * nz) / norm
+        rail_index[j] = k_seg
+        rail_t[j] = t_best
 
 
-@kernel
+@_table_step
 def _settle_touching(h0, out):
     """h0 with the touching candidate's clearance exactly zero, and ``out``'s clearances moved
     with it.
@@ -504,7 +509,7 @@ def _settle_touching(h0, out):
     return h0
 
 
-@numba.njit(cache=True)
+@_table_step_nrt
 def _gap_valleys(distance, valley_index, valley_rise, valley_share, valley_link, valley_region):
     """Separate valleys of the normal gap ``distance`` (inf: not a candidate) along the wheel.
 
@@ -546,7 +551,7 @@ def _gap_valleys(distance, valley_index, valley_rise, valley_share, valley_link,
     return count
 
 
-@kernel
+@_table_step
 def _sampled_valleys(distance, floor, depth, ridge):
     """The floors of the gap along the wheel samples (``floor``: sample, ``depth``: gap) and
     the highest gap between neighbouring floors (``ridge``, inf across a non-candidate);
@@ -582,7 +587,7 @@ def _sampled_valleys(distance, floor, depth, ridge):
     return count
 
 
-@kernel
+@_table_step
 def _merge_shallow_valleys(floor, depth, ridge, count):
     """Merge each valley whose ridge to a neighbour rises less than MERGE_RIDGE above its floor
     into that neighbour (the lower pair first): it is part of the other's contact region at
@@ -610,7 +615,7 @@ def _merge_shallow_valleys(floor, depth, ridge, count):
     return count
 
 
-@kernel
+@_table_step
 def _valley_parents(depth, ridge, count, rise_of, parent_of, below_of):
     """Rise (prominence): the climb from each floor to the ridge towards the nearest deeper
     valley on either side, the lower of the two (inf for the deepest): once the approach
@@ -640,7 +645,7 @@ def _valley_parents(depth, ridge, count, rise_of, parent_of, below_of):
         below_of[v] = depth[v] - depth[parent] if parent >= 0 else np.inf
 
 
-@kernel
+@_table_step
 def _ridge_shares(parent_of, below_of, count, rise_of, share_of, link_of):
     """Share of the interpenetration above its ridge which a valley leaves to the other one.
 
@@ -673,7 +678,7 @@ def _ridge_shares(parent_of, below_of, count, rise_of, share_of, link_of):
             share_of[v] = 1.0 - share_of[child]
 
 
-@kernel
+@_table_step
 def _keep_strongest_valleys(floor, depth, rise_of, share_of, link_of, region_of, count):
     """At most N_SLOTS valleys: the ones that can carry least go, i.e. the smallest of the
     penetration their patch can reach (its rise, for a valley that leaves all above its
@@ -700,7 +705,7 @@ def _keep_strongest_valleys(floor, depth, rise_of, share_of, link_of, region_of,
     return count
 
 
-@kernel
+@_table_step
 def _merge_weight(rise):
     """0 for a sampled ridge rise at MERGE_RIDGE (where the build merges the valley into its
     parent), 1 from 2 MERGE_RIDGE on (smoothstep): how much of its own a valley keeps."""
@@ -708,7 +713,7 @@ def _merge_weight(rise):
     return x * x * (3.0 - 2.0 * x)
 
 
-@kernel
+@_table_step
 def _stored_rise(rise, refined_rise, towards_parent):
     """Q_RIDGE_RISE of a valley whose sampled rise is ``rise`` and whose rise above its refined
     (sub-sample) floor is ``refined_rise``: FAR_CLEARANCE for a valley alone (no ridge to
@@ -721,7 +726,7 @@ def _stored_rise(rise, refined_rise, towards_parent):
     return refined_rise * _merge_weight(rise)
 
 
-@kernel
+@_table_step
 def _region_centre(distance, j_floor, level, wheel_y):
     """Wheel y of the gap-weighted centre of the region of a floor: where the gap is below
     ``level`` (REGION_DEPTH above the floor, at most its ridges: see ``_gap_valleys``)."""
@@ -743,7 +748,7 @@ def _region_centre(distance, j_floor, level, wheel_y):
     return moment / total
 
 
-@kernel
+@_table_step
 def _valley_quantities(
     j_min,
     rise,
@@ -819,7 +824,7 @@ def _valley_quantities(
     row[Q_LEAD] = (1 - w) * lead[j_min] + w * lead[j_other]
 
 
-@kernel
+@_table_step
 def _empty_slot(nominal_radius, row):
     """A slot with no patch: clearance FAR_CLEARANCE, neutral geometry."""
     row[Q_CLEARANCE] = FAR_CLEARANCE
@@ -835,7 +840,7 @@ def _empty_slot(nominal_radius, row):
     row[Q_RIDGE_SHARE] = 1.0
 
 
-@kernel
+@_table_step
 def _strength(row):
     """How much load a candidate's own patch can take, for the order of the slot matching: its
     ridge rise (the penetration it keeps) plus the share of the joined region above the ridge
@@ -848,7 +853,7 @@ def _strength(row):
     return min(keeps, LOOKUP_FAR_CLEARANCE - row[Q_CLEARANCE])
 
 
-@numba.njit(cache=True)
+@_table_step_nrt
 def _assign_slots(
     found, found_centre, n_found, reference, reference_centre, nominal_radius, out, centre_out
 ):
@@ -997,7 +1002,7 @@ def _build_table(
     return values, height, centres
 
 
-@kernel
+@_table_step
 def _load_references(values, centres, refs, reference, reference_centre):
     """The candidates and region centres of the reference nodes ``refs`` (rows of (u, tilt,
     yaw) indices; u index -1: no such node, all slots empty) into ``reference`` and
