@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import root
 
-from tramdyn.contact.creep_force import CREEP_LAW_FASTSIM, CREEP_LAW_SHE
+from tramdyn.contact.creep_force import CREEP_LAW_NAMES
 from tramdyn.contact.creepage import SIDE_LEFT, SIDE_RIGHT
 from tramdyn.contact.geometry import (
     N_SLOTS,
@@ -49,7 +49,8 @@ from tramdyn.contact.wheel import (
 )
 from tramdyn.errors import ComputationError, InputError
 
-CREEP_LAWS = {"she": CREEP_LAW_SHE, "fastsim": CREEP_LAW_FASTSIM}
+#: creep-law codes by name (those of the simulation)
+CREEP_LAWS = CREEP_LAW_NAMES
 
 
 @dataclass(frozen=True)
@@ -159,66 +160,71 @@ def _wheel_forces(
     h0, candidates = geometry.exact(side, u, tilt, geometry.contact_yaw(yaw, side))
     _, patches, force, patch_out = work_arrays()
     wheel_forces(
-        candidates,
-        h0,
-        h,
+        candidates, h0, h,
         0.0,  # no cross-level: the rails stand in the track plane
-        sign,
-        geometry.taping_half_distance,
-        geometry.wheelset.nominal_radius,
-        speed,
-        0.0,
-        0.0,
-        roll,
-        0.0,
-        yaw,
-        0.0,
-        omega,
-        0.0,
-        0.0,
-        material.e_star,
-        material.shear_modulus,
-        material.poisson,
-        material.friction,
+        sign, geometry.taping_half_distance, geometry.wheelset.nominal_radius,
+        # forward speed; lateral and vertical velocity; roll, its rate; yaw, its rate; spin
+        speed, 0.0, 0.0, roll, 0.0, yaw, 0.0, omega,
+        0.0, 0.0,  # the rail does not move
+        material.e_star, material.shear_modulus, material.poisson, material.friction,
         CREEP_LAWS[material.creep_law],
-        0.0,
-        0.0,  # static: no approach rate, so normal damping has nothing to act on
-        1.0,
-        patches,
-        force,
-        patch_out,
+        0.0,  # yaw rate relative to the track
+        0.0, 1.0,  # static: no approach rate, so no normal damping (ratio 0, contact mass 1 kg)
+        patches, force, patch_out,
     )
     axis = np.array([-np.sin(yaw) * np.cos(roll), np.cos(yaw) * np.cos(roll), np.sin(roll)])
     moment = float(np.dot(force[3:6], axis))
-    results = []
-    if detail:
-        offset = geometry.table(side).rail_y_offset
-        for slot in range(N_SLOTS):
-            row = patch_out[slot]
-            if row[W_NORMAL_FORCE] <= 0.0:
-                continue
-            results.append(
-                PatchResult(
-                    part=PART_NAMES[geometry.wheel_part(side, float(candidates[slot, Q_WHEEL_Y]))],
-                    normal_force=float(row[W_NORMAL_FORCE]),
-                    fx=float(row[W_CREEP_LONGITUDINAL]),
-                    fy=float(row[W_FORCE_Y]),
-                    fz=float(row[W_FORCE_Z]),
-                    creep_force_longitudinal=float(row[W_CREEP_LONGITUDINAL]),
-                    creep_force_lateral=float(row[W_CREEP_LATERAL]),
-                    mz=float(row[W_SPIN_MOMENT]),
-                    rail_contact_y=float(candidates[slot, Q_RAIL_Y] + offset),
-                    wheel_contact_y=float(candidates[slot, Q_WHEEL_Y]),
-                    contact_angle=float(row[W_CONTACT_ANGLE]),
-                    a=float(row[W_A]),
-                    b=float(row[W_B]),
-                    creepage_longitudinal=float(row[W_XI]),
-                    creepage_lateral=float(row[W_ETA]),
-                    spin=float(row[W_PHI]),
-                    frictional_power=float(row[W_POWER]),
-                )
-            )
+    results = _patch_results(geometry, side, candidates, patch_out) if detail else []
     return force[:3].copy(), moment, results
+
+
+#: PatchResult fields read from the rows of ``wheel_forces``'s ``patch_out``
+_PATCH_FIELDS = {
+    "normal_force": W_NORMAL_FORCE,
+    "fx": W_CREEP_LONGITUDINAL,
+    "fy": W_FORCE_Y,
+    "fz": W_FORCE_Z,
+    "creep_force_longitudinal": W_CREEP_LONGITUDINAL,
+    "creep_force_lateral": W_CREEP_LATERAL,
+    "mz": W_SPIN_MOMENT,
+    "contact_angle": W_CONTACT_ANGLE,
+    "a": W_A,
+    "b": W_B,
+    "creepage_longitudinal": W_XI,
+    "creepage_lateral": W_ETA,
+    "spin": W_PHI,
+    "frictional_power": W_POWER,
+}
+
+
+def _patch_results(
+    geometry: ContactGeometry, side: str, candidates: np.ndarray, patch_out: np.ndarray
+) -> list[PatchResult]:
+    """The loaded patches of one wheel, from its candidates and ``wheel_forces``'s rows."""
+    offset = geometry.table(side).rail_y_offset
+    results = []
+    for slot in range(N_SLOTS):
+        row = patch_out[slot]
+        if row[W_NORMAL_FORCE] <= 0.0:
+            continue
+        wheel_y = float(candidates[slot, Q_WHEEL_Y])
+        results.append(
+            PatchResult(
+                part=PART_NAMES[geometry.wheel_part(side, wheel_y)],
+                rail_contact_y=float(candidates[slot, Q_RAIL_Y] + offset),
+                wheel_contact_y=wheel_y,
+                **{name: float(row[index]) for name, index in _PATCH_FIELDS.items()},
+            )
+        )
+    return results
+
+
+def _both_wheels(geometry, y, z, roll, yaw, speed, spin, material, detail):
+    """``_wheel_forces`` of the left and of the right wheel."""
+    return tuple(
+        _wheel_forces(geometry, side, y, z, roll, yaw, speed, spin, material, detail)
+        for side in ("left", "right")
+    )
 
 
 def contact_case(
@@ -268,9 +274,8 @@ def contact_case(
 
     def residual(x):
         z, roll, spin = unpack(x)
-        f_l, m_l, _ = _wheel_forces(geometry, "left", y, z, roll, yaw, speed, spin, material, False)
-        f_r, m_r, _ = _wheel_forces(
-            geometry, "right", y, z, roll, yaw, speed, spin, material, False
+        (f_l, m_l, _), (f_r, m_r, _) = _both_wheels(
+            geometry, y, z, roll, yaw, speed, spin, material, False
         )
         out = [(f_l[2] - wheel_load) / scale, (f_r[2] - wheel_load) / scale]
         if free_rolling:
@@ -288,11 +293,8 @@ def contact_case(
             f"contact case did not converge at y = {y} m, yaw = {yaw} rad: {solution.message}"
         )
     z, roll, spin = unpack(solution.x)
-    f_l, m_l, patches_l = _wheel_forces(
-        geometry, "left", y, z, roll, yaw, speed, spin, material, True
-    )
-    f_r, m_r, patches_r = _wheel_forces(
-        geometry, "right", y, z, roll, yaw, speed, spin, material, True
+    (f_l, m_l, patches_l), (f_r, m_r, patches_r) = _both_wheels(
+        geometry, y, z, roll, yaw, speed, spin, material, True
     )
     return ContactCase(
         y=y,

@@ -57,34 +57,15 @@ N_WHEEL_FIELDS = 13
 
 @kernel
 def wheel_forces(
-    candidates,
-    h0,
-    h,
-    rail_roll,
-    side,
-    taping_half_distance,
-    nominal_radius,
-    forward_speed,
-    lateral_velocity,
-    vertical_velocity,
-    roll,
-    roll_rate,
-    yaw,
-    yaw_rate,
-    wheel_spin,
-    rail_velocity_y,
-    rail_velocity_z,
-    e_star,
-    shear_modulus,
-    poisson,
-    friction,
-    creep_law,
-    yaw_rate_relative,
-    damping_ratio,
-    contact_mass,
-    patches,
-    force_out,
-    patch_out,
+    candidates, h0, h, rail_roll, side, taping_half_distance, nominal_radius,
+    # the axle's motion
+    forward_speed, lateral_velocity, vertical_velocity, roll, roll_rate, yaw, yaw_rate,
+    wheel_spin, rail_velocity_y, rail_velocity_z,
+    # materials and laws
+    e_star, shear_modulus, poisson, friction, creep_law,
+    yaw_rate_relative, damping_ratio, contact_mass,
+    # work arrays and outputs
+    patches, force_out, patch_out,
 ):
     """Contact forces of one wheel from its candidate row (see module docstring).
 
@@ -121,17 +102,9 @@ def wheel_forces(
         contact_vertical = lateral_axle * s + vertical_axle * c
         contact_longitudinal = lead * np.cos(yaw) - contact_lateral * np.tan(yaw)
         rate = approach_rate(
-            lateral_velocity,
-            vertical_velocity,
-            roll_rate,
-            yaw_rate_relative,
-            contact_longitudinal,
-            contact_lateral,
-            contact_vertical,
-            rail_velocity_y,
-            rail_velocity_z,
-            angle,
-            side,
+            lateral_velocity, vertical_velocity, roll_rate, yaw_rate_relative,
+            contact_longitudinal, contact_lateral, contact_vertical,
+            rail_velocity_y, rail_velocity_z, angle, side,
         )
         # a patch capped at its ridge rise (its region joined to a deeper one) does not move
         # against its spring: its penetration's rate is the approach rate times the slope
@@ -146,35 +119,14 @@ def wheel_forces(
         if normal_force <= 0.0:
             continue  # a patch separating faster than its spring relaxes carries nothing
         xi, eta, phi = patch_creepages(
-            forward_speed,
-            lateral_velocity,
-            vertical_velocity,
-            roll,
-            roll_rate,
-            yaw,
-            yaw_rate,
-            wheel_spin,
-            contact_longitudinal,
-            contact_lateral,
-            -contact_vertical,
-            rail_velocity_y,
-            rail_velocity_z,
-            angle,
-            side,
+            forward_speed, lateral_velocity, vertical_velocity, roll, roll_rate, yaw, yaw_rate,
+            wheel_spin, contact_longitudinal, contact_lateral, -contact_vertical,
+            rail_velocity_y, rail_velocity_z, angle, side,
         )
         a = patches[slot, P_SEMI_AXIS_A]
         b = patches[slot, P_SEMI_AXIS_B]
         fx, fy_c, mz, power = patch_creep_forces(
-            creep_law,
-            normal_force,
-            a,
-            b,
-            xi,
-            eta,
-            phi,
-            friction,
-            shear_modulus,
-            poisson,
+            creep_law, normal_force, a, b, xi, eta, phi, friction, shear_modulus, poisson,
             forward_speed,
         )
         lat_y, lat_z, n_y, n_z = contact_frame(angle, side)
