@@ -115,19 +115,6 @@ Q_RIDGE_RISE = 9
 #: valley towards its most level child (see ``_gap_valleys``); 1 for an empty slot [-]
 Q_RIDGE_SHARE = 10
 N_QUANTITIES = 11
-QUANTITY_NAMES = (
-    "clearance",
-    "contact_angle",
-    "rolling_radius",
-    "wheel_contact_y",
-    "rail_contact_y",
-    "wheel_curvature_x",
-    "wheel_curvature_y",
-    "rail_curvature_y",
-    "lead",
-    "ridge_rise",
-    "ridge_share",
-)
 
 #: largest |sin(theta)| of the envelope angle of a yawed wheel: wheel points steeper than
 #: atan(SIN_LEAD_MAX / tan(yaw)) (86° at 30 mrad) have no silhouette point in the rail's
@@ -1497,11 +1484,6 @@ class ContactGeometry:
         """The table of the "left" or "right" wheel."""
         return self.left if side == "left" else self.right
 
-    def wheel_height(self, side: str, wheel_y: float) -> float:
-        """Canonical height z of the wheel profile at its lateral coordinate (from the samples)."""
-        samples = self._sides[side].wheel_samples
-        return float(np.interp(wheel_y, samples.y, samples.z))
-
     def sweep(self, y_values: np.ndarray, **kwargs: bool) -> RigidSweep:
         """Rigid solution over lateral displacements; z relative to its value at y = 0."""
         results = [self.rigid(float(y), **kwargs) for y in y_values]
@@ -1604,10 +1586,6 @@ class RigidSweep:
             left=side("left"),
             right=side("right"),
         )
-
-    @property
-    def contact_angle_difference(self) -> np.ndarray:
-        return self.left["contact_angle"] - self.right["contact_angle"]
 
     def flange_contact_onset(
         self, min_contact_angle: float = np.radians(45.0)

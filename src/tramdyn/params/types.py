@@ -36,24 +36,6 @@ from pydantic_core import PydanticCustomError
 
 from tramdyn.errors import InputError
 
-__all__ = [
-    "DocumentedSet",
-    "Node",
-    "Quantity",
-    "Range",
-    "Setting",
-    "bad",
-    "check_source",
-    "choice",
-    "collect_leaves",
-    "did_you_mean",
-    "expected_units",
-    "flag",
-    "input_error",
-    "leaf",
-    "parameter_table",
-]
-
 #: pydantic error type of the checks of this module (see :func:`bad`)
 ERROR_TYPE = "tramdyn_input"
 #: a source key, and how a source text starts when it cites one
