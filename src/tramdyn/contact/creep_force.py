@@ -81,6 +81,8 @@ def she_reduction(linear_force: float, mu_normal_force: float) -> float:
     return 1.0 - beta / 3.0 + beta * beta / 27.0  # (beta - beta^2/3 + beta^3/27) / beta
 
 
+# The laws' kernels take the patch as plain scalars, each the same list (she_creep_forces,
+# fastsim_creep_forces, patch_creep_forces): the time step's kernels pass floats, not objects.
 @kernel
 def she_creep_forces(
     normal_force: float,

@@ -1059,6 +1059,9 @@ def lookup(u0, du, tilt0, dtilt, dyaw, values, height, u, tilt, yaw, out):
     w01 = (1 - fx) * fy
     w11 = fx * fy
     g0 = 1.0 - f_yaw
+    # The trilinear sum is written out three times (the clearance first, then every quantity,
+    # the height) rather than called: this runs for every wheel at every right-hand side, where
+    # a call per quantity costs (numba does not inline across functions).
     for slot in range(values.shape[3]):
         clearance = g0 * (
             w00 * values[i, k, m, slot, Q_CLEARANCE]

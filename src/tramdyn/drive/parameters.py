@@ -168,9 +168,6 @@ class Design(Node):
 class DriveParameters(DocumentedSet):
     """A checked drive parameter set (SI values in ``.value`` of every numeric leaf)."""
 
-    name: str
-    description: str
-    sources: dict[str, str]
     motor: Motor
     inverter: Inverter
     dcs: Dcs

@@ -219,18 +219,21 @@ class Node(BaseModel):
 
 
 class DocumentedSet(Node):
-    """A parameter set's head: name, description and the documents its sources cite
-    (declared as fields by the set: ``name: str``, ``description: str``,
-    ``sources: dict[str, str]``)."""
+    """A parameter set's head: name, description and the documents its sources cite (the
+    first keys of every set)."""
 
-    @field_validator("name", "description", mode="before", check_fields=False)
+    name: str
+    description: str
+    sources: dict[str, str]
+
+    @field_validator("name", "description", mode="before")
     @classmethod
     def _text(cls, text: Any) -> str:
         if not isinstance(text, str) or not text.strip():
             raise bad("a non-empty text", text)
         return " ".join(text.split())
 
-    @field_validator("sources", mode="before", check_fields=False)
+    @field_validator("sources", mode="before")
     @classmethod
     def _sources(cls, sources: Any) -> dict[str, str]:
         if not isinstance(sources, Mapping):

@@ -295,9 +295,6 @@ def carbody_keys(layout, has_end: bool) -> tuple[str, ...]:
 class VehicleParameters(DocumentedSet):
     """A checked vehicle parameter set (SI values in the ``.value`` of every leaf)."""
 
-    name: str
-    description: str
-    sources: dict[str, str]
     layout: tuple[Literal["A", "B"], ...]
     axles: Literal["solid", "irw"]
     profiles: Profiles
