@@ -192,6 +192,8 @@ class Edcs(_Node):
     switching: _choice(SWITCHING_MODES)
     ramp_rate: Rate  #: authority change per second in the smooth mode [1/s]
     average: _choice(AVERAGE_KINDS)
+    #: period of the logic with the error-controlled integrator [s] (fixed steps: every step)
+    sample_time: TimePositive
 
 
 class Design(_Node):

@@ -220,6 +220,14 @@ edcs:
       magnitude with the threshold; random oscillations from track irregularity average out
       (barbera2014 4.3.2), the kinematic difference of a curve (0.45 rad/s at 36 km/h on 100 m)
       does not; 'absolute' averages |w_L - w_R| instead
+  sample_time:
+    value: 0.0005
+    unit: "s"
+    source: >-
+      assumption: the paper gives no sample period of the logic; 0.5 ms (2 kHz) is the fixed
+      step at which the engine ran it before the error-controlled integrator (issue 19), so the
+      switching instants keep that resolution. Used with adaptive steps only: the fixed-step
+      methods run the logic at every step, as before
 
 design:
   wheel_radius:

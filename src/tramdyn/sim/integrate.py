@@ -117,7 +117,12 @@ def rosenbrock_tableau(name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, n
 C_RHS = 0  #: right-hand-side evaluations
 C_JACOBIANS = 1  #: Jacobian block updates
 C_FACTOR_FAILURES = 2  #: singular blocks (the step falls back to explicit for that block)
-N_COUNTERS = 3
+C_FACTORIZATIONS = 3  #: factorisations of I − γ h W (a new Jacobian or a new step size)
+C_ACCEPTED = 4  #: accepted steps (adaptive)
+C_REJECTED = 5  #: rejected steps (adaptive: error estimate above the tolerance)
+C_LANDINGS = 6  #: steps shortened to end on a record instant, a discontinuity or a chunk end
+C_EDCS_REDOS = 7  #: steps redone to end on an EDCS sample where the authority moved
+N_COUNTERS = 8
 
 
 @kernel
@@ -173,13 +178,13 @@ def lu_solve(lu, n, pivots, x):
 
 
 @kernel
-def update_blocks(t, state, f0, gamma_dt, args, blocks, counters):
-    """Forward-difference Jacobian blocks at (t, state), with f0 = f(t, state), and the
-    inverse of I − γ dt J of every block (``gamma_dt`` = γ dt)."""
-    block_index, block_size, matrices, pivots, ok, perturbed, f_perturbed, steps, scratch = (
-        blocks[0], blocks[1], blocks[2], blocks[3], blocks[4], blocks[5], blocks[6], blocks[7],
-        blocks[8],
+def compute_jacobian(t, state, f0, args, blocks, counters):
+    """Forward-difference Jacobian blocks at (t, state), with f0 = f(t, state), kept raw in
+    ``blocks`` for :func:`factor_blocks`."""
+    block_index, block_size, perturbed, f_perturbed, steps, scratch = (
+        blocks[0], blocks[1], blocks[5], blocks[6], blocks[7], blocks[8],
     )
+    jacobian, speed_difference, speed_step = blocks[13], blocks[14], blocks[15]
     n_blocks, width = block_index.shape
     diagnostics = scratch
     for k in range(width):
@@ -203,24 +208,41 @@ def update_blocks(t, state, f0, gamma_dt, args, blocks, counters):
                 inverse_step = 1.0 / steps[b]
                 for i in range(block_size[b]):
                     row = block_index[b, i]
-                    derivative = (f_perturbed[row] - f0[row]) * inverse_step
-                    matrices[b, i, k] = (1.0 if i == k else 0.0) - gamma_dt * derivative
+                    jacobian[b, i, k] = (f_perturbed[row] - f0[row]) * inverse_step
     # the column of the vehicle speed: the creepages of every wheel depend on it stiffly, and a
     # W without it loses an order where the speed changes (traction, braking: the wheel spins
     # lag the speed by O(dt), -1.8 % in the acceleration at 0.5 ms without it)
     speed_index = blocks[12][0]
-    coupling = blocks[11]
     for i in range(state.size):
         perturbed[i] = state[i]
     step = JACOBIAN_RELATIVE_STEP * max(abs(state[speed_index]), JACOBIAN_STEP_FLOOR)
     perturbed[speed_index] = state[speed_index] + step
-    step = perturbed[speed_index] - state[speed_index]
+    speed_step[0] = perturbed[speed_index] - state[speed_index]
     rhs(t, perturbed, f_perturbed, *args, diagnostics)
     counters[C_RHS] += 1
     for b in range(n_blocks):
         for i in range(block_size[b]):
             row = block_index[b, i]
-            coupling[b, i] = gamma_dt * (f_perturbed[row] - f0[row]) / step
+            speed_difference[b, i] = f_perturbed[row] - f0[row]
+    counters[C_JACOBIANS] += 1
+
+
+@kernel
+def factor_blocks(gamma_dt, blocks, counters):
+    """The inverse of I − γ dt J of every block from the raw blocks of
+    :func:`compute_jacobian` (``gamma_dt`` = γ dt), and the speed column scaled by γ dt."""
+    block_index, block_size, matrices, pivots, ok = (
+        blocks[0], blocks[1], blocks[2], blocks[3], blocks[4],
+    )
+    jacobian, speed_difference, speed_step = blocks[13], blocks[14], blocks[15]
+    n_blocks = block_index.shape[0]
+    coupling = blocks[11]
+    for b in range(n_blocks):
+        n = block_size[b]
+        for i in range(n):
+            coupling[b, i] = gamma_dt * speed_difference[b, i] / speed_step[0]
+            for k in range(n):
+                matrices[b, i, k] = (1.0 if i == k else 0.0) - gamma_dt * jacobian[b, i, k]
     # the explicit inverse of every block: a solve is then one dense matrix-vector product,
     # summed column by column so that the inner loop has no dependency chain and vectorises
     # (row-wise dot products and forward/back substitution are bound by the latency of their
@@ -239,7 +261,15 @@ def update_blocks(t, state, f0, gamma_dt, args, blocks, counters):
             lu_solve(matrices[b], n, pivots[b], local)
             for i in range(n):
                 inverses[b, j, i] = local[i]  # stored transposed: column j is contiguous
-    counters[C_JACOBIANS] += 1
+    counters[C_FACTORIZATIONS] += 1
+
+
+@kernel
+def update_blocks(t, state, f0, gamma_dt, args, blocks, counters):
+    """Forward-difference Jacobian blocks at (t, state), with f0 = f(t, state), and the
+    inverse of I − γ dt J of every block (``gamma_dt`` = γ dt)."""
+    compute_jacobian(t, state, f0, args, blocks, counters)
+    factor_blocks(gamma_dt, blocks, counters)
 
 
 @kernel
@@ -524,4 +554,7 @@ def allocate_blocks(
         np.zeros((n_blocks, width, width)),
         np.zeros((n_blocks, width)),
         np.array([speed_index], dtype=np.int64),
+        np.zeros((n_blocks, width, width)),  # 13: raw Jacobian blocks
+        np.zeros((n_blocks, width)),  # 14: f(speed + step) − f in the block rows
+        np.ones(1),  # 15: that speed step
     )

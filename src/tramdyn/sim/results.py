@@ -159,8 +159,21 @@ def build_dataset(
         "vehicle": vehicle.name,
         "load": vehicle.load,
     }
+    # step statistics (every method) and the error-controlled method's settings
+    for key in STEP_ATTRS:
+        if key in meta:
+            attrs[key] = meta[key]
     data.attrs.update(attrs)
     return data
+
+
+#: optional run attributes: step statistics (accepted and rejected steps, smallest and largest
+#: step [s], ...) and the tolerances of the error-controlled method
+STEP_ATTRS = (
+    "n_accepted", "n_rejected", "n_factorizations", "n_landings", "n_edcs_redos", "min_step_s",
+    "min_free_step_s", "max_step_s", "rtol", "atol_positions", "atol_velocities", "atol_spins",
+    "atol_drive", "max_step_setting_s", "edcs_sample_time_s",
+)
 
 
 def _a(units: str, long_name: str) -> dict:

@@ -26,12 +26,16 @@ from tramdyn.drive.dcs import AXLE_STATES, WHEEL_STATES, DriveLayout
 from tramdyn.errors import ComputationError, InputError
 from tramdyn.io import atomic_path
 from tramdyn.sim.integrate import (
+    C_ACCEPTED,
+    C_EDCS_REDOS,
     C_FACTOR_FAILURES,
+    C_FACTORIZATIONS,
     C_JACOBIANS,
+    C_LANDINGS,
+    C_REJECTED,
     C_RHS,
     METHOD_RK4,
     METHOD_ROSENBROCK,
-    METHODS,
     N_COUNTERS,
     ROSENBROCK_METHODS,
     allocate,
@@ -39,6 +43,7 @@ from tramdyn.sim.integrate import (
     rosenbrock_tableau,
     run_chunk,
 )
+from tramdyn.sim.integrate import METHODS as FIXED_METHODS
 from tramdyn.sim.rhs import N_DIAG, N_FRAME_COLUMNS, rest_velocities, rhs, work_array
 from tramdyn.track.irregularity import Irregularity
 from tramdyn.track.layout import TrackLayout
@@ -48,10 +53,22 @@ STATUS_TEXT = {
     1: "diverged (NaN or infinite state)",
     2: "derailment: a wheel left the tabulated lateral range (flange climb or wheel off the rail)",
     3: "derailment: Y/Q above the limit over the set distance",
+    4: "diverged (the error-controlled step fell below solver.min_step)",
 }
 
+#: the error-controlled methods (tramdyn.sim.adaptive); the default comes first
+ADAPTIVE_METHODS = ("ros34pw2-adaptive", "ros2-adaptive")
+METHODS = ADAPTIVE_METHODS + FIXED_METHODS
 
 INTEGRATOR_TEXT = {
+    "ros34pw2-adaptive": (
+        "ros34pw2-adaptive (Rosenbrock-W, order 3, error-controlled step with the embedded "
+        "order-2 solution, per-axle Jacobian blocks)"
+    ),
+    "ros2-adaptive": (
+        "ros2-adaptive (Rosenbrock-W, order 2, error-controlled step with the embedded "
+        "order-1 solution, per-axle Jacobian blocks)"
+    ),
     "ros2": "ros2 (Rosenbrock-W, order 2, fixed step, per-axle Jacobian blocks)",
     "ros34pw2": "ros34pw2 (Rosenbrock-W, order 3, fixed step, per-axle Jacobian blocks)",
     "rk4": "rk4 (fixed step)",
@@ -62,17 +79,29 @@ INTEGRATOR_TEXT = {
 class SolverSpec:
     """Time-step settings."""
 
-    #: "ros2": linearly implicit Rosenbrock-W method with per-axle Jacobian blocks (default);
-    #: "rk4": classical explicit Runge-Kutta (the tight reference of the accuracy checks)
+    #: "ros34pw2-adaptive": error-controlled Rosenbrock-W method (default, tramdyn.sim.adaptive);
+    #: fixed steps: "ros2", "ros34pw2" (Rosenbrock-W with per-axle Jacobian blocks), "rk4"
+    #: (classical explicit Runge-Kutta, the tight reference of the accuracy checks)
     method: str = "ros2"
-    time_step: float | None = None  #: [s]; None: chosen from the speed (see ``auto_time_step``)
-    #: ros2: longest simulated time between two updates of the Jacobian blocks [s]
+    #: [s]; fixed-step methods: the step (None: chosen from the speed, ``auto_time_step``);
+    #: adaptive: the first step (None: ``FIRST_STEP``)
+    time_step: float | None = None
+    #: Rosenbrock methods: longest simulated time between two updates of the Jacobian blocks [s]
     jacobian_interval: float = 0.1
     output_rate: float = 200.0  #: recorded samples per second [Hz]
     chunk: float = 0.25  #: simulated seconds between progress reports [s]
     #: derailment criterion: Y/Q above ``yq_limit`` over ``yq_distance`` metres stops the run
     yq_limit: float = 1.5
     yq_distance: float = 2.0
+    #: adaptive: relative tolerance of the body coordinates, body velocities and drive states
+    rtol: float = 1e-3
+    #: adaptive: absolute tolerances by state group (see ``tolerance_arrays``)
+    atol_positions: float = 1e-6  #: body coordinates and vehicle position [m, rad]
+    atol_velocities: float = 1e-4  #: body velocities and vehicle speed [m/s, rad/s]
+    atol_spins: float = 1e-4  #: wheel spins [rad/s]
+    atol_drive: float = 1e-4  #: drive states, as a fraction of each one's scale [-]
+    max_step: float = 2.5e-3  #: adaptive: longest step [s]
+    min_step: float = 1e-8  #: adaptive: a rejected step below this stops the run [s]
 
     def __post_init__(self) -> None:
         if self.method not in METHODS:
@@ -89,6 +118,24 @@ class SolverSpec:
             raise InputError("solver.yq_limit", self.yq_limit, "between 0.1 and 10")
         if not 0.0 < self.yq_distance <= 1000.0:
             raise InputError("solver.yq_distance", self.yq_distance, "between 0 and 1000 m")
+        if not 1e-10 <= self.rtol <= 0.1:
+            raise InputError("solver.rtol", self.rtol, "between 1e-10 and 0.1")
+        for name in ("atol_positions", "atol_velocities", "atol_spins", "atol_drive"):
+            value = getattr(self, name)
+            if not 1e-14 <= value <= 1.0:
+                raise InputError(f"solver.atol.{name[5:]}", value, "between 1e-14 and 1")
+        if not 1e-6 <= self.max_step <= 5e-3:
+            raise InputError("solver.max_step", self.max_step, "between 1e-6 and 5e-3 s")
+        if not 1e-12 <= self.min_step <= 1e-5:
+            raise InputError("solver.min_step", self.min_step, "between 1e-12 and 1e-5 s")
+
+    @property
+    def adaptive(self) -> bool:
+        return self.method in ADAPTIVE_METHODS
+
+
+#: first step of the adaptive method when none is given [s] (the controller grows it)
+FIRST_STEP = 1e-4
 
 
 def auto_time_step(speed: float, method: str = "ros2") -> float:
@@ -243,6 +290,9 @@ class Simulation:
     config: dict = field(default_factory=dict)
     #: contact geometry; default: built from the vehicle's profiles and wheel-rail set-up
     geometry: ContactGeometry | None = None
+    #: adaptive method: a (rows, tramdyn.sim.adaptive.N_LOG) array that receives one row per
+    #: attempted step (time, step, error norm, outcome, ...) while it has room; None: no log
+    step_log: np.ndarray | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         if not 0.0 < self.speed <= 40.0:
@@ -275,7 +325,12 @@ class Simulation:
         self.drive_layout = DriveLayout(n_wheels if self.drive.motors else 0,
                                         vehicle.n_axles if self.drive.motors else 0)
         self.n_state = self.index_drive + self.drive_layout.size
-        self.time_step = self.solver.time_step or auto_time_step(self.speed, self.solver.method)
+        if self.solver.adaptive:
+            self.time_step = self.solver.time_step or FIRST_STEP
+        else:
+            self.time_step = self.solver.time_step or auto_time_step(
+                self.speed, self.solver.method
+            )
         self._args = self._arguments()
 
     # -- arrays for the numba core -----------------------------------------------------------
@@ -307,7 +362,10 @@ class Simulation:
             parameters = drive.drive_parameters()
             drive_params = parameters.drive_array()
             escs_params = parameters.escs_array()
-            self._edcs_params = parameters.edcs_array(self.time_step)
+            # the EDCS runs at every fixed step, or with adaptive steps every edcs.sample_time
+            self._edcs_params = parameters.edcs_array(
+                parameters.edcs.sample_time.value if self.solver.adaptive else self.time_step
+            )
         else:
             from tramdyn.drive.dcs import N_DRIVE_PARAMS
             from tramdyn.drive.escs import N_ESCS_PARAMS
@@ -583,6 +641,8 @@ class Simulation:
         initial_state: np.ndarray | None = None,
     ):
         """Run from static equilibrium (or ``initial_state``); returns the results Dataset."""
+        if self.solver.adaptive:
+            return self._run_adaptive(progress, initial_state)
         dt = self.time_step
         record_every = max(1, int(round(1.0 / (self.solver.output_rate * dt))))
         n_steps = int(round(self.duration / dt))
@@ -720,12 +780,290 @@ class Simulation:
             "n_jacobians": int(counters[C_JACOBIANS]),
             "n_singular_blocks": int(counters[C_FACTOR_FAILURES]),
             "n_rechecks": n_rechecks,
+            "n_accepted": steps_done,
+            "n_rejected": 0,
+            "min_step_s": dt,
+            "max_step_s": dt,
             "integrator": INTEGRATOR_TEXT[self.solver.method],
             "output_rate_hz": 1.0 / (record_every * dt),
             "speed": self.speed,
         }
         meta["events"] = events
         # imported here: xarray takes about 0.4 s to import, which need not delay the first step
+        from tramdyn.sim.results import build_dataset
+
+        return build_dataset(
+            self, record_time[:record_index], record_state[:record_index],
+            record_diag[:record_index], meta, record_authority[:record_index],
+        )
+
+    def edcs_sample_time(self) -> float:
+        """The period [s] the EDCS logic runs at (the fixed step, or ``edcs.sample_time``)."""
+        from tramdyn.drive.edcs import C_TIME_STEP
+
+        params = self._edcs_params
+        return float(params[C_TIME_STEP]) if params is not None else self.time_step
+
+    def tolerance_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """(atol, rtol) per state of the error-controlled method, by state group.
+
+        Body coordinates: ``atol_positions`` [m, rad] and ``rtol``; body velocities:
+        ``atol_velocities`` [m/s, rad/s] and ``rtol``; wheel spins: ``atol_spins`` [rad/s] and
+        no relative part (a spin's size is the rolling speed, its error matters against the
+        creepage); vehicle position and speed: the position and velocity atol, no relative part
+        (V enters every creepage); drive states: ``atol_drive`` times each one's scale (the
+        base current for the currents, 1 pu for the current controllers' integral parts, the
+        torque limit for the shaft integral, 1 rad/s for its filtered speed difference) and
+        ``rtol``; frictional energies: not in the norm (atol inf): they integrate the others.
+        """
+        from tramdyn.drive.dcs import AXLE_STATES, I_D, I_Q, WHEEL_STATES, Z_D, Z_Q
+        from tramdyn.drive.escs import ESCS_FILTER, ESCS_INTEGRAL
+
+        solver = self.solver
+        nb = self.vehicle.n_bodies
+        atol = np.empty(self.n_state)
+        rtol = np.zeros(self.n_state)
+        atol[: 6 * nb] = solver.atol_positions
+        rtol[: 6 * nb] = solver.rtol
+        atol[6 * nb : 12 * nb] = solver.atol_velocities
+        rtol[6 * nb : 12 * nb] = solver.rtol
+        atol[12 * nb : self.index_s] = solver.atol_spins
+        atol[self.index_s] = solver.atol_positions
+        atol[self.index_speed] = solver.atol_velocities
+        atol[self.index_energy : self.index_drive] = np.inf
+        if self.drive.motors:
+            parameters = self.drive.drive_parameters()
+            base_current = float(parameters.dcs.base_current.value)
+            torque_limit = float(parameters.motor.torque_limit.value)
+            layout = self.drive_layout
+            drive = slice(self.index_drive, self.n_state)
+            rtol[drive] = solver.rtol
+            for w in range(layout.n_wheels):
+                o = self.index_drive + WHEEL_STATES * w
+                atol[o + I_D] = atol[o + I_Q] = solver.atol_drive * base_current
+                atol[o + Z_D] = atol[o + Z_Q] = solver.atol_drive
+            for a in range(layout.n_axles):
+                o = self.index_drive + layout.axle_start + AXLE_STATES * a
+                atol[o + ESCS_INTEGRAL] = solver.atol_drive * torque_limit
+                atol[o + ESCS_FILTER] = solver.atol_drive
+        return atol, rtol
+
+    def discontinuities(self) -> tuple[np.ndarray, np.ndarray]:
+        """(vehicle positions [m], times [s]) at which the right-hand side is not smooth.
+
+        Positions: where any body's track frame (at s + x0 of the body) passes a segment
+        boundary of the layout, and the edges of position-based torque-program windows (with
+        their ramps' ends); times: the same edges of time-based windows. Sorted, unique.
+        """
+        from tramdyn.drive.torque_program import A_BASIS, BASIS_TIME
+
+        boundaries = np.asarray(self.layout.boundaries, dtype=float)
+        offsets = np.unique(np.asarray(self.vehicle.body_x0, dtype=float))
+        positions = [(boundaries[:, None] - offsets[None, :]).ravel()]
+        times = []
+        program = self.drive.torque_program()
+        edges = []
+        for start, end, _ in program.windows:
+            edges += [start, end]
+            if program.ramp > 0.0:
+                edges += [min(start + program.ramp, end), max(end - program.ramp, start)]
+        if edges:
+            if int(program.array[A_BASIS]) == BASIS_TIME:
+                times.append(np.array(edges))
+            else:
+                positions.append(np.array(edges))
+        position_stops = np.unique(np.concatenate(positions))
+        time_stops = np.unique(np.concatenate(times)) if times else np.zeros(0)
+        return position_stops, time_stops[time_stops > 0.0]
+
+    def _run_adaptive(self, progress, initial_state):
+        """:meth:`run` with the error-controlled method (:mod:`tramdyn.sim.adaptive`)."""
+        from tramdyn.sim.adaptive import (
+            A_EDCS_STOP,
+            A_MAX_STEP,
+            A_MIN_FREE_STEP,
+            A_MIN_STEP,
+            A_STEP,
+            CONTROLLER,
+            CONTROLLER_SLOTS,
+            N_CONTROL,
+            N_LOG,
+            N_SETTINGS,
+            P_JACOBIAN_INTERVAL,
+            P_MAX_STEP,
+            P_MIN_STEP,
+            P_RECORD_INTERVAL,
+            P_SAMPLE_TIME,
+            embedded_tableau,
+            run_adaptive,
+        )
+
+        solver = self.solver
+        n = self.n_state
+        n_wheels = 2 * self.vehicle.n_axles
+        n_bogies = len(self.vehicle.bogie_names)
+        interval = 1.0 / solver.output_rate
+        n_records = int(np.floor(self.duration / interval + 1e-9)) + 1
+        if (n_records - 1) * interval < self.duration - 1e-9:
+            n_records += 1  # the final state, after the last record instant
+        sample_time = self.edcs_sample_time()
+        settings = np.zeros(N_SETTINGS)
+        settings[P_MAX_STEP] = solver.max_step
+        settings[P_MIN_STEP] = solver.min_step
+        settings[P_JACOBIAN_INTERVAL] = solver.jacobian_interval
+        settings[P_RECORD_INTERVAL] = interval
+        settings[P_SAMPLE_TIME] = sample_time
+        for key, value in CONTROLLER.items():
+            settings[CONTROLLER_SLOTS[key]] = value
+        a, c, m, e, stage_time, gamma, order = embedded_tableau(solver.method.split("-")[0])
+        tableau = (a, c, m, e, stage_time, gamma, float(order), np.zeros((m.size, n)))
+        atol, rtol = self.tolerance_arrays()
+        position_stops, time_stops = self.discontinuities()
+        blocks = allocate_blocks(self.jacobian_blocks(), n, n_wheels, self.index_speed)
+        edcs_on = self.drive.mode == "edcs"
+        bogie_authority = np.full(n_bogies, 1.0 if self.drive.motors else 0.0)
+
+        def fresh(t_end: float):
+            """Everything one run mutates, from t = 0 (the compile probe uses its own)."""
+            buffers = self._edcs_buffers(sample_time, n_bogies)
+            edcs = (
+                buffers.params, buffers.state, buffers.ring, buffers.event_time,
+                buffers.event_bogie, buffers.event_kind, buffers.event_count,
+                self._trailing_wheels(), self._axle_bogie_index(), self.axle_authority,
+            )
+            samples_per_step = int(np.ceil(solver.max_step / sample_time)) + 2
+            sampling = (
+                sample_time, np.zeros(1, dtype=np.int64), np.zeros(n_wheels),
+                np.zeros(n_wheels), np.zeros(n_wheels), np.zeros(n_wheels),
+                np.zeros_like(buffers.state), np.zeros((n_bogies, 2 * samples_per_step)),
+                np.zeros(3, dtype=np.int64),
+            )
+            control = np.zeros(N_CONTROL)
+            control[A_STEP] = min(self.time_step, solver.max_step)
+            control[A_MIN_STEP] = control[A_MIN_FREE_STEP] = np.inf
+            control[A_MAX_STEP] = 0.0
+            control[A_EDCS_STOP] = -1.0
+            work = (
+                np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
+                np.zeros((n_wheels, N_DIAG)), np.zeros((n_wheels, N_DIAG)),
+                np.zeros((n_wheels, N_DIAG)),
+            )
+            stops = (
+                position_stops, np.zeros(1, dtype=np.int64), time_stops,
+                np.zeros(1, dtype=np.int64), int(self.index_s), int(self.index_speed),
+            )
+            jacobian = self._jacobian_state(1, n_wheels)[2:]
+            safety = (
+                float(solver.yq_limit), float(solver.yq_distance), np.zeros(n_wheels),
+                int(self.index_speed),
+            )
+            return buffers, edcs, sampling, control, work, stops, jacobian, safety
+
+        def call(t, t_end, state, record_index, records, parts, counters):
+            _, edcs, sampling, control, work, stops, jacobian, safety = parts
+            return run_adaptive(
+                t, t_end, state, record_index, *records, self._args, work, edcs_on, edcs,
+                self.wheel_speed, self.torque_reference, bogie_authority, sampling, safety,
+                blocks, jacobian, tableau, (atol, rtol), stops, control, settings, counters,
+                self.step_log, self._step_log_count,
+            )
+
+        # compile (or load from numba's cache) first, apart from everything that is timed
+        compile_start = time.perf_counter()
+        probe = self.initial_guess()
+        saved_authority = (self.axle_authority.copy(), bogie_authority.copy())
+        if self.step_log is None or self.step_log.shape[1] != N_LOG:
+            self.step_log = np.zeros((0, N_LOG))
+        self._step_log_count = np.zeros(1, dtype=np.int64)
+        call(
+            0.0, 1e-6, probe, 0,
+            (np.zeros(1), np.zeros((1, n)), np.zeros((1, n_wheels, N_DIAG)),
+             np.zeros((1, n_bogies))),
+            fresh(1e-6), np.zeros(N_COUNTERS, dtype=np.int64),
+        )
+        self.axle_authority[...] = saved_authority[0]
+        bogie_authority[...] = saved_authority[1]
+        self.evaluate(probe)
+        compile_time = time.perf_counter() - compile_start
+        setup_start = time.perf_counter()
+        state = self.equilibrium() if initial_state is None else np.array(initial_state, float)
+        setup_time = time.perf_counter() - setup_start
+        records = (
+            np.zeros(n_records), np.zeros((n_records, n)), np.zeros((n_records, n_wheels, N_DIAG)),
+            np.zeros((n_records, n_bogies)),
+        )
+        parts = fresh(self.duration)
+        buffers, control = parts[0], parts[3]
+        self._step_log_count[0] = 0
+        counters = np.zeros(N_COUNTERS, dtype=np.int64)
+        t = 0.0
+        record_index = 0
+        status = 0
+        interrupted = False
+        wall_start = time.perf_counter()
+        while t < self.duration - 1e-12:
+            t_end = min(self.duration, t + solver.chunk)
+            if self.duration - t_end < 1e-9:
+                t_end = self.duration
+            try:
+                t, record_index, status = call(t, t_end, state, record_index, records, parts,
+                                               counters)
+                if progress is not None:
+                    progress(t, self.duration)
+            except KeyboardInterrupt:  # Ctrl-C or SIGTERM (the CLI turns it into this)
+                interrupted = True
+                break
+            if status != 0:
+                break
+        record_time, record_state, record_diag, record_authority = records
+        if status == 0 and not interrupted and record_index < n_records:
+            # the final state, after the last record instant
+            _, diag, status = self.evaluate(state, t)
+            record_time[record_index] = t
+            record_state[record_index] = state
+            record_diag[record_index] = diag
+            record_authority[record_index] = bogie_authority
+            record_index += 1
+        events = buffers.events() if edcs_on else []
+        wall_time = time.perf_counter() - wall_start
+        failure = "interrupted" if interrupted else STATUS_TEXT.get(status)
+        accepted = int(counters[C_ACCEPTED])
+        meta = {
+            "scenario": self.scenario,
+            "config": self.config,
+            "status": "ok" if failure is None else f"failed: {failure} at t = {t:.3f} s",
+            "wall_time_s": wall_time,
+            "compile_time_s": compile_time,
+            "setup_time_s": setup_time,
+            "n_steps": accepted,
+            # the mean accepted step (the attribute's meaning for the fixed-step methods)
+            "time_step_s": t / accepted if accepted else 0.0,
+            "n_rhs": int(counters[C_RHS]),
+            "n_jacobians": int(counters[C_JACOBIANS]),
+            "n_singular_blocks": int(counters[C_FACTOR_FAILURES]),
+            "n_rechecks": 0,
+            "n_accepted": accepted,
+            "n_rejected": int(counters[C_REJECTED]),
+            "n_factorizations": int(counters[C_FACTORIZATIONS]),
+            "n_landings": int(counters[C_LANDINGS]),
+            "n_edcs_redos": int(counters[C_EDCS_REDOS]),
+            "min_step_s": float(control[A_MIN_STEP]) if accepted else 0.0,
+            "min_free_step_s": (
+                float(control[A_MIN_FREE_STEP]) if np.isfinite(control[A_MIN_FREE_STEP]) else 0.0
+            ),
+            "max_step_s": float(control[A_MAX_STEP]),
+            "rtol": solver.rtol,
+            "atol_positions": solver.atol_positions,
+            "atol_velocities": solver.atol_velocities,
+            "atol_spins": solver.atol_spins,
+            "atol_drive": solver.atol_drive,
+            "max_step_setting_s": solver.max_step,
+            "edcs_sample_time_s": sample_time,
+            "integrator": INTEGRATOR_TEXT[solver.method],
+            "output_rate_hz": solver.output_rate,
+            "speed": self.speed,
+        }
+        meta["events"] = events
         from tramdyn.sim.results import build_dataset
 
         return build_dataset(

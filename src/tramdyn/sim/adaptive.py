@@ -1,0 +1,647 @@
+"""Error-controlled time stepping: ROS34PW2 with its embedded solution (``ros34pw2-adaptive``).
+
+Method. ROS34PW2 (Rang and Angermann, BIT Numer. Math. 45, 2005, 761-787): a Rosenbrock-W
+method of 4 stages, order 3 for *any* matrix W, stiffly accurate and L-stable with the exact
+Jacobian, and an embedded solution of order 2 (a W-method too) whose difference from the
+solution is the local error estimate. Order is what a W-method keeps with our W: block-diagonal
+(the axle blocks of :mod:`tramdyn.sim.integrate` plus the speed column), zero for every other
+row, and stale between updates. The same W trick lets a step size h use the matrices
+factorised at another size h_f: (I − γ h_f J) is (I − γ h W) with W = (h_f/h) J, a valid W.
+Its stability (scanned on the sector of the left half plane, :func:`w_scale_stability`) holds
+for h ≤ 1.5 h_f and for every h < h_f; we re-factorise beyond ``REFACTOR_UP`` = 1.3 or below
+``REFACTOR_DOWN`` = 0.5 of h_f. The coefficients (α, Γ, b, b̂) are the published ones, cross-
+checked against two independent implementations; ``tests/sim/test_adaptive.py`` measures
+their order on a nonlinear problem with a deliberately wrong W.
+
+Error norm: max over the states of |y − ŷ| / (atol + rtol · max(|y_n|, |y_n+1|)), atol and
+rtol per state group (:func:`tramdyn.sim.simulation.tolerance_arrays`); the frictional
+energies are left out (an integral of the other states; their accuracy follows). A step with
+norm ≤ 1 is accepted; the next size is h · clip(0.9 · norm^(−1/3), 0.2, 2) (after a rejection
+the growth is capped at 1). Two rejections in a row renew the Jacobian blocks.
+
+Stops. A step never passes a *stop*; it is shortened to end on it:
+
+- the record instants k / output_rate (the samples are at exact output times: no interpolation);
+- the chunk end (progress reports);
+- discontinuities of the right-hand side: the vehicle positions at which any body's track frame
+  passes a segment boundary of the layout (curvature steps of curves without transition, ends of
+  clothoids and cant ramps) and the edges of position-based torque-program windows; the edges of
+  time-based windows. A step ends a hair (``MARGIN``) before such a stop, and the next starts a
+  hair after it, so that no stage of either step evaluates the right-hand side on the wrong side
+  (the last stage of ROS34PW2 sits at the step's end);
+- EDCS sample instants, see below.
+
+EDCS. With variable steps the EDCS is a sampled controller with its own period T_c (the drive
+parameter ``edcs.sample_time``): at every sample instant in an accepted step (t, t + h] its
+logic runs on the reference torques and wheel speeds interpolated linearly between the step's
+ends, in time order, and its authority holds until the next sample (zero-order hold). A switching
+event is thus placed on the same sample grid as with a fixed step of T_c. The authority must
+not change inside a step: while a bogie's authority ramps (switching off or on), steps end on
+every sample; and when a sample inside a step moves the authority (an instant switch, or the
+first sample of a ramp that started inside the step), the EDCS is restored to the step's start
+and the step redone to end on that sample (``C_EDCS_REDOS``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from tramdyn.drive.edcs import (
+    MODE_TURNING_OFF,
+    MODE_TURNING_ON,
+    S_AUTHORITY,
+    S_HEAD,
+    S_MODE,
+    edcs_update,
+)
+from tramdyn.kernel import kernel
+from tramdyn.sim.integrate import (
+    AUTHORITY_CHANGE,
+    C_ACCEPTED,
+    C_EDCS_REDOS,
+    C_LANDINGS,
+    C_REJECTED,
+    C_RHS,
+    _on_limit,
+    compute_jacobian,
+    factor_blocks,
+    solve_blocks,
+)
+from tramdyn.sim.rhs import D_TORQUE_REFERENCE, N_DIAG, rhs
+
+#: the embedded weights b̂ of ROS34PW2 (Rang and Angermann 2005), in the α/Γ form
+ROS34PW2_EMBEDDED = (
+    3.7810903145819369e-01, -9.6042292212423178e-02, 0.5, 2.1793326075422950e-01,
+)
+#: Controller settings (copied into the settings array at each run): the factorised matrices
+#: are renewed when the step leaves [refactor_down, refactor_up] × h_f, at refactor_ahead × the
+#: step (room to grow before the next factorisation); the error estimate is filtered through
+#: (I − γ h_f W)⁻¹ when filter_error; ``rejections_renew`` rejections in a row renew the
+#: Jacobian; the next step is h · clip(safety · norm^(−1/3), shrink_min, growth_max), and an
+#: increase below ``hold_growth`` is not taken (the step, and so the factorisation, is kept).
+CONTROLLER = {
+    "refactor_up": 1.0001,
+    "refactor_down": 0.9999,
+    "refactor_ahead": 1.0,
+    "filter_error": 1.0,
+    "rejections_renew": 3.0,
+    "safety": 0.9,
+    "shrink_min": 0.2,
+    "growth_max": 2.0,
+    "hold_growth": 1.2,
+}
+#: a step ends this far before a discontinuity and the next starts this far after it [s]
+MARGIN = 1e-9
+#: time comparisons (record instants, samples, stops) [s]
+TIME_EPS = 1e-12
+
+# status codes beyond those of the right-hand side (0 ok, 1 NaN, 2 lateral range, 3 Y/Q)
+STATUS_STEP_TOO_SMALL = 4
+
+# control array (persists between chunks)
+A_STEP = 0  #: proposed next step [s]
+A_FACTOR_STEP = 1  #: step h_f of the factorised matrices [s] (0: none yet)
+A_JACOBIAN_TIME = 2  #: time of the last Jacobian [s]
+A_MIN_STEP = 3  #: smallest accepted step [s]
+A_MAX_STEP = 4  #: largest accepted step [s]
+A_REJECT_STREAK = 5  #: rejections in a row
+A_FORCE_JACOBIAN = 6  #: 1: renew the Jacobian before the next attempt
+A_EDCS_STOP = 7  #: an EDCS sample the next step must end on [s] (−1: none)
+A_MIN_FREE_STEP = 8  #: smallest accepted step that was not shortened to a stop [s]
+N_CONTROL = 9
+
+# settings array (read only)
+P_MAX_STEP = 0  #: [s]
+P_MIN_STEP = 1  #: a rejected step below this stops the run [s]
+P_JACOBIAN_INTERVAL = 2  #: longest time between Jacobian updates [s]
+P_RECORD_INTERVAL = 3  #: 1 / output rate [s]
+P_SAMPLE_TIME = 4  #: EDCS sample period [s]
+P_REFACTOR_UP = 5
+P_REFACTOR_DOWN = 6
+P_REFACTOR_AHEAD = 7
+P_FILTER_ERROR = 8
+P_REJECTIONS_RENEW = 9
+P_SAFETY = 10
+P_SHRINK_MIN = 11
+P_GROWTH_MAX = 12
+P_HOLD_GROWTH = 13
+N_SETTINGS = 14
+CONTROLLER_SLOTS = {
+    "refactor_up": P_REFACTOR_UP, "refactor_down": P_REFACTOR_DOWN,
+    "refactor_ahead": P_REFACTOR_AHEAD, "filter_error": P_FILTER_ERROR,
+    "rejections_renew": P_REJECTIONS_RENEW, "safety": P_SAFETY, "shrink_min": P_SHRINK_MIN,
+    "growth_max": P_GROWTH_MAX, "hold_growth": P_HOLD_GROWTH,
+}
+
+# columns of the optional step log (one row per attempt, while it has room)
+L_TIME = 0  #: start of the step [s]
+L_STEP = 1  #: its size [s]
+L_NORM = 2  #: error norm
+L_OUTCOME = 3  #: 0 accepted, 1 rejected, 2 redone for an EDCS sample
+L_JACOBIAN = 4  #: 1: the Jacobian was renewed before it, 2: the matrices re-factorised
+L_STOP = 5  #: 1: shortened to end on a stop (kind + 1 of the stop), 0: not
+L_WORST = 6  #: index of the state with the largest error ratio
+N_LOG = 7
+
+# stop kinds
+STOP_EXACT = 0  #: record, chunk end, EDCS sample: end exactly there
+STOP_POSITION = 1  #: a discontinuity in the vehicle position
+STOP_TIME = 2  #: a discontinuity in time
+
+
+def embedded_tableau(name: str = "ros34pw2") -> tuple:
+    """(a, C, m, e, stage time fractions, γ, q) of an embedded Rosenbrock-W pair in transformed
+    variables: y_{n+1} = y_n + Σ m_j u_j, error estimate Σ e_j u_j = y_{n+1} − ŷ_{n+1}, q the
+    order of ŷ (the step-size exponent is 1 / (q + 1)).
+
+    - ``ros34pw2``: b̂ of Rang and Angermann (2005), order 2 (a W-method too);
+    - ``ros2``: ŷ = y_n + h k_1, the linearly implicit Euler step inside ROS2, order 1 for any
+      W, the estimate of Verwer et al. (1999).
+    """
+    from tramdyn.sim.integrate import rosenbrock_tableau
+
+    a, c, m, stage_time, gamma = rosenbrock_tableau(name)
+    if name == "ros2":
+        m_hat = np.array([1.0 / gamma, 0.0])
+        return a, c, m, m - m_hat, stage_time, gamma, 1
+    if name != "ros34pw2":
+        raise ValueError(f"no embedded solution for {name!r}")
+    big_gamma = np.diag(np.full(4, gamma))
+    big_gamma[1, 0] = -0.871733043016918
+    big_gamma[2, 0] = -0.903380570130441
+    big_gamma[2, 1] = 0.0541806723880953
+    big_gamma[3, 0] = 0.242123807060953
+    big_gamma[3, 1] = -1.22325058390451
+    big_gamma[3, 2] = 0.545260255335102
+    m_hat = np.array(ROS34PW2_EMBEDDED) @ np.linalg.inv(big_gamma)
+    return a, c, m, m - m_hat, stage_time, gamma, 2
+
+
+def w_scale_stability(scale: float, tableau=None, points: int = 300) -> float:
+    """Largest |R(z)| of the method on y' = λ y with W = scale · λ, over a sector of the left
+    half plane (|Im z| ≤ 10 |Re z|, |z| from 1e-2 to 1e7): ≤ 1 means stable there."""
+    a, c, m, _, _, gamma, _ = tableau or embedded_tableau()
+    worst = 0.0
+    for x in -np.logspace(-2, 7, points):
+        for slope in (0.0, 0.1, 0.5, 1.0, 3.0, 10.0):
+            z = complex(x, -x * slope)
+            w = scale * z
+            stages = []
+            for i in range(m.size):
+                point = 1.0 + sum(a[i, j] * stages[j] for j in range(i))
+                value = gamma * z * point + sum(c[i, j] * stages[j] for j in range(i))
+                stages.append(value / (1.0 - gamma * w))
+            worst = max(worst, abs(1.0 + sum(m[j] * stages[j] for j in range(m.size))))
+    return worst
+
+
+@kernel
+def _copy(source, target):
+    for i in range(source.size):
+        target[i] = source[i]
+
+
+@kernel
+def _record(record_index, t, state, diagnostics, bogie_authority, record_time, record_state,
+            record_diag, record_authority):
+    record_time[record_index] = t
+    for k in range(state.size):
+        record_state[record_index, k] = state[k]
+    for w in range(diagnostics.shape[0]):
+        for c in range(N_DIAG):
+            record_diag[record_index, w, c] = diagnostics[w, c]
+    for b in range(bogie_authority.size):
+        record_authority[record_index, b] = bogie_authority[b]
+
+
+@kernel
+def _edcs_snapshot(edcs, sampling, n_samples):
+    """Save what the EDCS logic may change in ``n_samples`` samples (for a redo)."""
+    edcs_state, ring, event_count = edcs[1], edcs[2], edcs[6]
+    next_sample, saved_state, saved_ring, saved_counts = sampling[1], sampling[6], sampling[7], \
+        sampling[8]
+    for b in range(edcs_state.shape[0]):
+        for k in range(edcs_state.shape[1]):
+            saved_state[b, k] = edcs_state[b, k]
+    saved_counts[0] = event_count[0]
+    saved_counts[1] = next_sample[0]
+    width = ring.shape[1]
+    n = min(n_samples, saved_ring.shape[1] // 2)
+    saved_counts[2] = n
+    for b in range(ring.shape[0]):
+        head = int(edcs_state[b, S_HEAD])
+        for k in range(n):
+            # the slots written from the head on, and from 0 on (a buffer reset at a switch-off)
+            saved_ring[b, k] = ring[b, (head + k) % width]
+            saved_ring[b, n + k] = ring[b, k % width]
+
+
+@kernel
+def _edcs_restore(edcs, sampling, bogie_authority):
+    edcs_state, ring, event_count, axle_bogie, axle_authority = (
+        edcs[1], edcs[2], edcs[6], edcs[8], edcs[9],
+    )
+    next_sample, saved_state, saved_ring, saved_counts = sampling[1], sampling[6], sampling[7], \
+        sampling[8]
+    width = ring.shape[1]
+    n = saved_counts[2]
+    for b in range(ring.shape[0]):
+        head = int(saved_state[b, S_HEAD])
+        for k in range(n):
+            ring[b, k % width] = saved_ring[b, n + k]
+        for k in range(n):
+            ring[b, (head + k) % width] = saved_ring[b, k]
+    for b in range(edcs_state.shape[0]):
+        for k in range(edcs_state.shape[1]):
+            edcs_state[b, k] = saved_state[b, k]
+        bogie_authority[b] = edcs_state[b, S_AUTHORITY]
+    for a in range(axle_bogie.size):
+        axle_authority[a] = edcs_state[axle_bogie[a], S_AUTHORITY]
+    event_count[0] = saved_counts[0]
+    next_sample[0] = saved_counts[1]
+
+
+@kernel
+def _edcs_samples(t0, t1, torque1, speed1, edcs, sampling, bogie_authority, sample_time):
+    """Run the EDCS logic at its sample instants in (t0, t1], signals interpolated linearly
+    between (t0, ``sampling`` previous signals) and (t1, torque1/speed1).
+
+    Returns (the first sample before t1 at which the authority moved, or −1 (the samples after
+    it are then not run), whether it moved at all).
+    """
+    (params, edcs_state, ring, event_time, event_bogie, event_kind, event_count, trailing,
+     axle_bogie, axle_authority) = edcs
+    next_sample, torque0, speed0, torque_at, speed_at = (
+        sampling[1], sampling[2], sampling[3], sampling[4], sampling[5],
+    )
+    moved = False
+    span = t1 - t0
+    while True:
+        ts = next_sample[0] * sample_time
+        if ts > t1 + TIME_EPS:
+            break
+        theta = 1.0
+        if span > 0.0:
+            theta = min(1.0, max(0.0, (ts - t0) / span))
+        for w in range(torque0.size):
+            torque_at[w] = torque0[w] + theta * (torque1[w] - torque0[w])
+            speed_at[w] = speed0[w] + theta * (speed1[w] - speed0[w])
+        edcs_update(
+            ts, sample_time, torque_at, speed_at, trailing, params, edcs_state, ring,
+            event_time, event_bogie, event_kind, event_count, axle_bogie, axle_authority,
+        )
+        next_sample[0] += 1
+        changed = False
+        for b in range(bogie_authority.size):
+            if edcs_state[b, S_AUTHORITY] != bogie_authority[b]:
+                changed = True
+                bogie_authority[b] = edcs_state[b, S_AUTHORITY]
+        if changed:
+            moved = True
+            if ts < t1 - TIME_EPS:
+                return ts, True
+    return -1.0, moved
+
+
+@kernel
+def _next_stop(t, t_end, state, k1, record_index, n_records, control, settings, stops, edcs_on,
+               edcs_state):
+    """(time, kind) of the first stop after t (see the module docstring)."""
+    position_stops, position_next, time_stops, time_next, index_s, index_speed = stops
+    stop = t_end
+    kind = STOP_EXACT
+    if record_index < n_records:
+        record = record_index * settings[P_RECORD_INTERVAL]
+        if record < stop:
+            stop = record
+    if control[A_EDCS_STOP] > t + TIME_EPS and control[A_EDCS_STOP] < stop:
+        stop = control[A_EDCS_STOP]
+    if edcs_on:
+        ramping = False
+        for b in range(edcs_state.shape[0]):
+            mode = int(edcs_state[b, S_MODE])
+            if mode == MODE_TURNING_OFF or mode == MODE_TURNING_ON:
+                ramping = True
+        if ramping:
+            sample_time = settings[P_SAMPLE_TIME]
+            sample = (math.floor(t / sample_time + 1e-9) + 1.0) * sample_time
+            if sample < stop:
+                stop = sample
+    if time_next[0] < time_stops.size:
+        at = time_stops[time_next[0]]
+        if at < stop:
+            stop = at
+            kind = STOP_TIME
+    if position_next[0] < position_stops.size:
+        s = state[index_s]
+        speed = state[index_speed]
+        if speed > 1e-6:
+            distance = position_stops[position_next[0]] - s
+            acceleration = k1[index_speed]
+            # s + V τ + a τ²/2 = stop, the root nearest to distance / V
+            reach = distance / speed
+            root = speed * speed + 2.0 * acceleration * distance
+            if acceleration != 0.0 and root > 0.0:
+                reach = 2.0 * distance / (speed + math.sqrt(root))
+            if t + reach < stop:
+                stop = t + reach
+                kind = STOP_POSITION
+    return stop, kind
+
+
+@kernel
+def _pass_stops(t, state, stops):
+    """Move the stop pointers past every stop at or behind (t, position)."""
+    position_stops, position_next, time_stops, time_next, index_s, _ = stops
+    s = state[index_s]
+    while position_next[0] < position_stops.size and position_stops[position_next[0]] <= s:
+        position_next[0] += 1
+    while time_next[0] < time_stops.size and time_stops[time_next[0]] <= t:
+        time_next[0] += 1
+
+
+@kernel
+def run_adaptive(
+    t,
+    t_end,
+    state,
+    record_index,
+    record_time,
+    record_state,
+    record_diag,
+    record_authority,
+    args,
+    work,
+    edcs_on,
+    edcs,
+    wheel_speed,
+    torque_reference,
+    bogie_authority,
+    sampling,
+    safety,
+    blocks,
+    jacobian,
+    tableau,
+    tolerance,
+    stops,
+    control,
+    settings,
+    counters,
+    log,
+    log_count,
+):
+    """Advance from (t, state) to ``t_end`` with error-controlled ROS34PW2 steps, in place.
+
+    Returns (t, record_index, status). Records (into ``record_*``) every record instant
+    k · settings[P_RECORD_INTERVAL] reached, t_end included. ``work`` = (k1, k_next, y_new,
+    stage point, stage derivative, error, diagnostics, diagnostics at the step's end,
+    diagnostics of the stages). ``sampling`` = (EDCS sample period (unused: settings), next
+    sample index [1], previous torque references, previous wheel speeds, interpolated torque
+    references, interpolated wheel speeds, saved EDCS state, saved ring slots, saved counters
+    [3]). ``jacobian`` = (authority per axle and saturated flag per wheel at the last update,
+    torque limit of the references). ``tableau`` = :func:`embedded_tableau` + stage storage.
+    ``tolerance`` = (atol, rtol) per state (atol inf: not in the norm). ``stops`` =
+    (vehicle positions of discontinuities, sorted; next index [1]; times of discontinuities,
+    sorted; next index [1]; index of s; index of V). ``control``, ``settings``: the A_* and P_*
+    arrays. ``safety`` as in :func:`tramdyn.sim.integrate.run_chunk`. ``log`` (rows × N_LOG)
+    receives one row per attempted step while ``log_count[0]`` is below its size.
+    """
+    k1, k_next, y_new, stage, k_stage, error, diagnostics, diag_next, diag_stage = work
+    n = state.size
+    stage_a, stage_c, stage_m, stage_e, stage_time, gamma, embedded_order, stages = tableau
+    exponent = -1.0 / (embedded_order + 1.0)
+    n_stages = stage_m.size
+    atol, rtol = tolerance
+    authority_at_update, saturated_at_update, torque_limit = jacobian
+    yq_limit, yq_distance, above, speed_index = safety
+    position_stops, position_next, time_stops, time_next, index_s, index_speed = stops
+    axle_authority = edcs[9]
+    edcs_state = edcs[1]
+    torque_prev, speed_prev = sampling[2], sampling[3]
+    sample_time = settings[P_SAMPLE_TIME]
+    max_step = settings[P_MAX_STEP]
+    n_records = record_time.size
+    n_wheels = diagnostics.shape[0]
+
+    status = rhs(t, state, k1, *args, diagnostics)
+    counters[C_RHS] += 1
+    if status != 0:
+        return t, record_index, status
+    if edcs_on and sampling[1][0] * sample_time <= t + TIME_EPS:
+        # samples up to the start (t = 0 of a run): the signals of this state
+        _copy(torque_reference, torque_prev)
+        _copy(wheel_speed, speed_prev)
+        _, moved = _edcs_samples(t, t, torque_reference, wheel_speed, edcs, sampling,
+                                 bogie_authority, sample_time)
+        if moved:
+            rhs(t, state, k1, *args, diagnostics)
+            counters[C_RHS] += 1
+    _copy(torque_reference, torque_prev)
+    _copy(wheel_speed, speed_prev)
+    _pass_stops(t, state, stops)
+
+    while True:
+        if record_index < n_records:
+            if t >= record_index * settings[P_RECORD_INTERVAL] - 1e-9:
+                _record(record_index, t, state, diagnostics, bogie_authority, record_time,
+                        record_state, record_diag, record_authority)
+                record_index += 1
+        if t >= t_end - TIME_EPS:
+            break
+        # -- the matrices ------------------------------------------------------------------
+        refresh = control[A_FORCE_JACOBIAN] != 0.0 or control[A_FACTOR_STEP] == 0.0
+        if t - control[A_JACOBIAN_TIME] >= settings[P_JACOBIAN_INTERVAL]:
+            refresh = True
+        for a in range(axle_authority.size):
+            if abs(axle_authority[a] - authority_at_update[a]) > AUTHORITY_CHANGE:
+                refresh = True
+        # a reference coming off (or going onto) its limit switches the electric shaft's loop
+        # gain on (off): renew the blocks at once (see tramdyn.sim.integrate)
+        for w in range(n_wheels):
+            if _on_limit(diagnostics[w, D_TORQUE_REFERENCE], torque_limit) != (
+                saturated_at_update[w]
+            ):
+                refresh = True
+        # -- the step size ----------------------------------------------------------------
+        h = min(control[A_STEP], max_step)
+        stop, kind = _next_stop(t, t_end, state, k1, record_index, n_records, control, settings,
+                                stops, edcs_on, edcs_state)
+        landing = False
+        if kind != STOP_EXACT and stop - t <= 2.0 * MARGIN:
+            # a discontinuity as good as reached: step over it and start afresh behind it
+            if kind == STOP_POSITION:
+                state[index_s] = position_stops[position_next[0]] + MARGIN * max(
+                    state[index_speed], 0.0
+                )
+            else:
+                t = stop + MARGIN
+            _pass_stops(t, state, stops)
+            rhs(t, state, k1, *args, diagnostics)
+            counters[C_RHS] += 1
+            continue
+        if stop - t <= h:
+            h = stop - t
+            landing = True
+            if kind != STOP_EXACT:
+                h -= MARGIN
+        elif stop - t < 1.5 * h:
+            h = 0.5 * (stop - t)  # two even steps rather than a long and a tiny one
+        matrices = 0.0
+        if refresh:
+            for a in range(axle_authority.size):
+                authority_at_update[a] = axle_authority[a]
+            for w in range(n_wheels):
+                saturated_at_update[w] = _on_limit(
+                    diagnostics[w, D_TORQUE_REFERENCE], torque_limit
+                )
+            compute_jacobian(t, state, k1, args, blocks, counters)
+            matrices = 1.0
+            control[A_JACOBIAN_TIME] = t
+            control[A_FORCE_JACOBIAN] = 0.0
+            factor_blocks(gamma * settings[P_REFACTOR_AHEAD] * h, blocks, counters)
+            control[A_FACTOR_STEP] = settings[P_REFACTOR_AHEAD] * h
+        else:
+            factor_step = control[A_FACTOR_STEP]
+            if h > settings[P_REFACTOR_UP] * factor_step or (
+                h < settings[P_REFACTOR_DOWN] * factor_step and not landing
+            ):
+                factor_blocks(gamma * settings[P_REFACTOR_AHEAD] * h, blocks, counters)
+                matrices = 2.0
+                control[A_FACTOR_STEP] = settings[P_REFACTOR_AHEAD] * h
+        # -- one step (W = (h_f / h) J: the factorised matrices serve any h near h_f) --------
+        gamma_h = gamma * h
+        for i in range(n_stages):
+            f = k1
+            if i > 0:
+                for k in range(n):
+                    point = state[k]
+                    for j in range(i):
+                        point += stage_a[i, j] * stages[j, k]
+                    stage[k] = point
+                rhs(t + stage_time[i] * h, stage, k_stage, *args, diag_stage)
+                counters[C_RHS] += 1
+                f = k_stage
+            u = stages[i]
+            for k in range(n):
+                value = gamma_h * f[k]
+                for j in range(i):
+                    value += stage_c[i, j] * stages[j, k]
+                u[k] = value
+            solve_blocks(blocks, u)
+        for k in range(n):
+            increment = 0.0
+            estimate = 0.0
+            for j in range(n_stages):
+                increment += stage_m[j] * stages[j, k]
+                estimate += stage_e[j] * stages[j, k]
+            y_new[k] = state[k] + increment
+            error[k] = estimate
+        if settings[P_FILTER_ERROR] != 0.0:
+            # (I − γ h_f W)⁻¹ on the estimate: bounded for the stiff components, where the
+            # embedded solution (not L-stable) differs from the L-stable one by O(1)
+            solve_blocks(blocks, error)
+        norm = 0.0
+        worst = -1
+        for k in range(n):
+            scale = atol[k] + rtol[k] * max(abs(state[k]), abs(y_new[k]))
+            ratio = abs(error[k]) / scale
+            if not ratio <= norm:  # also catches NaN
+                norm = ratio if math.isfinite(ratio) else math.inf
+                worst = k
+        if log_count[0] < log.shape[0]:
+            row = log_count[0]
+            log[row, L_TIME] = t
+            log[row, L_STEP] = h
+            log[row, L_NORM] = norm
+            log[row, L_OUTCOME] = 0.0 if norm <= 1.0 else 1.0
+            log[row, L_JACOBIAN] = matrices
+            log[row, L_STOP] = kind + 1.0 if landing else 0.0
+            log[row, L_WORST] = worst
+            log_count[0] += 1
+        if not norm <= 1.0:
+            counters[C_REJECTED] += 1
+            factor = 0.25
+            if math.isfinite(norm):
+                factor = max(settings[P_SHRINK_MIN], settings[P_SAFETY] * norm**exponent)
+            control[A_STEP] = h * factor
+            control[A_REJECT_STREAK] += 1.0
+            renew = control[A_REJECT_STREAK] >= settings[P_REJECTIONS_RENEW]
+            if renew and control[A_JACOBIAN_TIME] != t:
+                control[A_FORCE_JACOBIAN] = 1.0
+            if control[A_STEP] < settings[P_MIN_STEP]:
+                return t, record_index, STATUS_STEP_TOO_SMALL
+            continue
+        # -- accepted so far: the end point ----------------------------------------------------
+        t_new = t + h
+        if landing:
+            if kind == STOP_EXACT:
+                t_new = stop
+            elif kind == STOP_TIME:
+                t_new = stop + MARGIN
+            else:  # a hair past the discontinuity in position
+                y_new[index_s] = position_stops[position_next[0]] + MARGIN * max(
+                    y_new[index_speed], 0.0
+                )
+        status = rhs(t_new, y_new, k_next, *args, diag_next)
+        counters[C_RHS] += 1
+        moved = False
+        if edcs_on and sampling[1][0] * sample_time <= t_new + TIME_EPS:
+            samples = int(math.floor(t_new / sample_time + 1e-9)) - sampling[1][0] + 1
+            _edcs_snapshot(edcs, sampling, samples)
+            inside, moved = _edcs_samples(t, t_new, torque_reference, wheel_speed, edcs, sampling,
+                                          bogie_authority, sample_time)
+            if inside >= 0.0:
+                _edcs_restore(edcs, sampling, bogie_authority)
+                control[A_EDCS_STOP] = inside
+                counters[C_EDCS_REDOS] += 1
+                if log_count[0] > 0 and log_count[0] <= log.shape[0]:
+                    log[log_count[0] - 1, L_OUTCOME] = 2.0
+                continue
+        # -- accepted ------------------------------------------------------------------------
+        for k in range(n):
+            state[k] = y_new[k]
+        t = t_new
+        k1, k_next = k_next, k1
+        diagnostics, diag_next = diag_next, diagnostics
+        if moved:  # the authority moved at t: the next step starts from the new one
+            rhs(t, state, k1, *args, diagnostics)
+            counters[C_RHS] += 1
+        _copy(torque_reference, torque_prev)
+        _copy(wheel_speed, speed_prev)
+        _pass_stops(t, state, stops)
+        counters[C_ACCEPTED] += 1
+        if landing:
+            counters[C_LANDINGS] += 1
+        if h < control[A_MIN_STEP]:
+            control[A_MIN_STEP] = h
+        if h > control[A_MAX_STEP]:
+            control[A_MAX_STEP] = h
+        if not landing and h < control[A_MIN_FREE_STEP]:
+            control[A_MIN_FREE_STEP] = h
+        growth = settings[P_GROWTH_MAX] if control[A_REJECT_STREAK] == 0.0 else 1.0
+        factor = growth
+        if norm > 0.0:
+            factor = min(growth, max(settings[P_SHRINK_MIN],
+                                     settings[P_SAFETY] * norm**exponent))
+        if factor > 1.0 and factor < settings[P_HOLD_GROWTH]:
+            factor = 1.0
+        if not (landing and h < control[A_STEP]):
+            control[A_STEP] = h * factor  # a step shortened to a stop keeps the proposal
+        control[A_REJECT_STREAK] = 0.0
+        # -- derailment criterion: Y/Q over the distance run ---------------------------------
+        travelled = abs(state[speed_index]) * h
+        for w in range(n_wheels):
+            vertical = diagnostics[w, 2]
+            side = -1.0 if w % 2 == 0 else 1.0  # + when the rail pushes towards the centre
+            quotient = side * diagnostics[w, 1] / vertical if vertical > 1.0 else 0.0
+            if quotient > yq_limit:
+                above[w] += travelled
+                if above[w] >= yq_distance:
+                    return t, record_index, 3
+            else:
+                above[w] = 0.0
+        if status != 0:
+            return t, record_index, status
+    return t, record_index, 0
