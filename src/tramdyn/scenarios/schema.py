@@ -112,21 +112,21 @@ class DriveSpecModel(_Model):
 
 
 class ToleranceModel(_Model):
-    """Absolute tolerances of the error-controlled method by state group."""
+    """Absolute tolerances of the error-controlled methods by state group."""
 
-    positions: float = Field(1e-6, ge=1e-14, le=1.0, description="body coordinates [m, rad]")
+    positions: float = Field(3e-6, ge=1e-14, le=1.0, description="body coordinates [m, rad]")
     velocities: float = Field(1e-4, ge=1e-14, le=1.0, description="body velocities [m/s, rad/s]")
-    spins: float = Field(1e-4, ge=1e-14, le=1.0, description="wheel spins [rad/s]")
+    spins: float = Field(3e-4, ge=1e-14, le=1.0, description="wheel spins [rad/s]")
     drive: float = Field(
-        1e-4, ge=1e-14, le=1.0, description="drive states, fraction of each one's scale [-]"
+        3e-4, ge=1e-14, le=1.0, description="drive states, fraction of each one's scale [-]"
     )
 
 
 class SolverModel(_Model):
-    method: Literal["ros34pw2-adaptive", "ros2-adaptive", "ros2", "ros34pw2", "rk4"] = Field(
-        "ros2",
-        description="ros34pw2-adaptive, ros2-adaptive: error-controlled Rosenbrock-W (order 3, "
-        "2); fixed steps: ros2, ros34pw2 (Rosenbrock-W, order 2, 3), rk4 (explicit)",
+    method: Literal["ros2-adaptive", "ros34pw2-adaptive", "ros2", "ros34pw2", "rk4"] = Field(
+        "ros2-adaptive",
+        description="ros2-adaptive, ros34pw2-adaptive: error-controlled Rosenbrock-W (order 2, "
+        "3); fixed steps: ros2, ros34pw2 (Rosenbrock-W, order 2, 3), rk4 (explicit)",
     )
     time_step: float | None = Field(
         None, ge=1e-6, le=5e-3,
@@ -138,7 +138,7 @@ class SolverModel(_Model):
     output_rate: float = Field(200.0, ge=1.0, le=20000.0, description="[Hz]")
     yq_limit: float = Field(1.5, ge=0.1, le=10.0, description="derailment quotient limit")
     yq_distance: float = Field(2.0, gt=0.0, le=1000.0, description="[m] run above the limit")
-    rtol: float = Field(1e-3, ge=1e-10, le=0.1, description="relative tolerance (adaptive)")
+    rtol: float = Field(3e-3, ge=1e-10, le=0.1, description="relative tolerance (adaptive)")
     atol: ToleranceModel = ToleranceModel()
     max_step: float = Field(2.5e-3, ge=1e-6, le=5e-3, description="[s] longest step (adaptive)")
 

@@ -1,45 +1,64 @@
-"""Error-controlled time stepping: ROS34PW2 with its embedded solution (``ros34pw2-adaptive``).
+"""Error-controlled time stepping with Rosenbrock-W methods (``ros2-adaptive``, default, and
+``ros34pw2-adaptive``).
 
-Method. ROS34PW2 (Rang and Angermann, BIT Numer. Math. 45, 2005, 761-787): a Rosenbrock-W
-method of 4 stages, order 3 for *any* matrix W, stiffly accurate and L-stable with the exact
-Jacobian, and an embedded solution of order 2 (a W-method too) whose difference from the
-solution is the local error estimate. Order is what a W-method keeps with our W: block-diagonal
-(the axle blocks of :mod:`tramdyn.sim.integrate` plus the speed column), zero for every other
-row, and stale between updates. The same W trick lets a step size h use the matrices
-factorised at another size h_f: (I − γ h_f J) is (I − γ h W) with W = (h_f/h) J, a valid W.
-Its stability (scanned on the sector of the left half plane, :func:`w_scale_stability`) holds
-for h ≤ 1.5 h_f and for every h < h_f; we re-factorise beyond ``REFACTOR_UP`` = 1.3 or below
-``REFACTOR_DOWN`` = 0.5 of h_f. The coefficients (α, Γ, b, b̂) are the published ones, cross-
-checked against two independent implementations; ``tests/sim/test_adaptive.py`` measures
-their order on a nonlinear problem with a deliberately wrong W.
+Methods. Both are W-methods, of their order for *any* matrix W, which is what our W is:
+block-diagonal (the axle blocks and the speed column of :mod:`tramdyn.sim.integrate`), zero in
+every other row, and stale between updates. The error estimate is the difference from an
+embedded solution that is a W-method too:
 
-Error norm: max over the states of |y − ŷ| / (atol + rtol · max(|y_n|, |y_n+1|)), atol and
-rtol per state group (:func:`tramdyn.sim.simulation.tolerance_arrays`); the frictional
-energies are left out (an integral of the other states; their accuracy follows). A step with
-norm ≤ 1 is accepted; the next size is h · clip(0.9 · norm^(−1/3), 0.2, 2) (after a rejection
-the growth is capped at 1). Two rejections in a row renew the Jacobian blocks.
+- ROS2 (Verwer, Spee, Blom and Hundsdorfer, SIAM J. Sci. Comput. 20, 1999, 1456-1480), order
+  2, with the estimate of that paper: ŷ = y_n + h k_1, the linearly implicit Euler step inside
+  ROS2 (order 1). The step-size exponent is 1/2.
+- ROS34PW2 (Rang and Angermann, BIT Numer. Math. 45, 2005, 761-787), 4 stages, order 3,
+  stiffly accurate, with the embedded order-2 solution b̂ of that paper (the coefficients
+  cross-checked against two independent implementations). Exponent 1/3.
+
+``tests/sim/test_adaptive.py`` measures both orders and both embedded orders on a nonlinear
+problem with a deliberately wrong W.
+
+Why ROS2 is the default. At equal accuracy on ``edcs`` the two cost about the same, but on
+irregular tangent track with IRWs ROS34PW2's estimate missed a bias of its own: +28 % in B1's
+frictional energy at its default tolerances (+13 % with the axles' vertical velocities ten
+times tighter), where ROS2's pessimistic order-1 estimate keeps the error within 1 %
+(docs/performance.md).
+
+W and the step size. A step h may use the matrices factorised at h_f: (I − γ h_f J) is
+(I − γ h W) with W = (h_f/h) J, a valid W. The controller's settings (:data:`CONTROLLER`) say
+when that is used; in short every change of the step re-factorises (Gauss-Jordan, about four
+right-hand sides on tram35), steps shortened to a stop excepted.
+
+Error norm: max over the states of |est| / (atol + rtol · max(|y_n|, |y_n+1|)), ``est`` the
+estimate filtered through (I − γ h_f W)⁻¹, atol and rtol per state group
+(:meth:`tramdyn.sim.simulation.Simulation.tolerance_arrays`); the frictional energies are left
+out (they integrate the other states). A step with norm ≤ 1 is accepted; non-finite states are
+a rejection (a diverging step is retried smaller; below ``min_step`` the run stops, failed).
 
 Stops. A step never passes a *stop*; it is shortened to end on it:
 
-- the record instants k / output_rate (the samples are at exact output times: no interpolation);
-- the chunk end (progress reports);
+- the end of the run;
 - discontinuities of the right-hand side: the vehicle positions at which any body's track frame
   passes a segment boundary of the layout (curvature steps of curves without transition, ends of
-  clothoids and cant ramps) and the edges of position-based torque-program windows; the edges of
-  time-based windows. A step ends a hair (``MARGIN``) before such a stop, and the next starts a
-  hair after it, so that no stage of either step evaluates the right-hand side on the wrong side
-  (the last stage of ROS34PW2 sits at the step's end);
+  clothoids and cant ramps), at which an axle passes a grid point of the irregularity (the rails
+  are linear between them, so their slopes step), and the edges of position-based torque-program
+  windows; the edges of time-based windows. A step ends a hair (``MARGIN``) before such a stop,
+  and the next starts a hair after it, so that no stage of either step evaluates the
+  right-hand side on the wrong side (the last stage sits at the step's end);
 - EDCS sample instants, see below.
 
+Records at the output rate are at exact output times, by dense output (the cubic Hermite
+interpolant of the step, from the states and derivatives at both ends, and the right-hand side
+there for the forces): the trajectory does not depend on the output rate.
+
 EDCS. With variable steps the EDCS is a sampled controller with its own period T_c (the drive
-parameter ``edcs.sample_time``): at every sample instant in an accepted step (t, t + h] its
-logic runs on the reference torques and wheel speeds interpolated linearly between the step's
-ends, in time order, and its authority holds until the next sample (zero-order hold). A switching
-event is thus placed on the same sample grid as with a fixed step of T_c. The authority must
-not change inside a step: while a bogie's authority ramps (switching off or on), steps end on
-every sample; and when a sample inside a step moves the authority (an instant switch, or the
-first sample of a ramp that started inside the step), the EDCS is restored to the step's start
-and the step redone to end on that sample (``C_EDCS_REDOS``).
+parameter ``edcs.sample_time``, 0.5 ms: the former fixed step): at every sample instant in an
+accepted step (t, t + h] its logic runs on the reference torques and wheel speeds interpolated
+linearly between the step's ends, in time order, and its authority holds until the next sample
+(zero-order hold). A switching event is thus placed on the same sample grid as with the fixed
+0.5 ms step. The authority must not change inside a step: while a bogie's authority ramps
+(switching off or on) steps end on every sample; and when a sample inside a step moves the
+authority (an instant switch, or the first sample of a ramp that started inside the step), the
+EDCS is restored to the step's start and the step redone to end on that sample
+(``C_EDCS_REDOS``).
 """
 
 from __future__ import annotations
@@ -75,16 +94,24 @@ from tramdyn.sim.rhs import D_TORQUE_REFERENCE, N_DIAG, rhs
 ROS34PW2_EMBEDDED = (
     3.7810903145819369e-01, -9.6042292212423178e-02, 0.5, 2.1793326075422950e-01,
 )
-#: Controller settings (copied into the settings array at each run): the factorised matrices
-#: are renewed when the step leaves [refactor_down, refactor_up] × h_f, at refactor_ahead × the
-#: step (room to grow before the next factorisation); the error estimate is filtered through
-#: (I − γ h_f W)⁻¹ when filter_error; ``rejections_renew`` rejections in a row renew the
-#: Jacobian; the next step is h · clip(safety · norm^(−1/3), shrink_min, growth_max), and an
-#: increase below ``hold_growth`` is not taken (the step, and so the factorisation, is kept).
+#: Step-size controller (copied into the settings array of every run):
+#: - the factorised matrices (I − γ h_f W) are kept while refactor_down · h_f ≤ h ≤
+#:   refactor_up · h_f, i.e. a step h uses W = (h_f / h) J; ROS2 is stable only for h ≤ 1.13 h_f
+#:   and damps stiff components less and less as h falls below h_f (R(−∞) = 0.39 at h = h_f /
+#:   1.1, 0.96 at h_f / 1.5: :func:`w_scale_stability`), and with W off the Jacobian by a factor
+#:   of 2.6 the stiff wheel-spin components of the ROS34PW2 error estimate grew a thousandfold
+#:   (module-a, ``edcs``), so every change of the step re-factorises (refactor_up and _down at
+#:   1 ± 1e-4) except for steps shortened to end on a stop;
+#: - an increase of the step below ``hold_growth`` is not taken (keeps the factorisation);
+#: - the error estimate is filtered through (I − γ h_f W)⁻¹ (``filter_error``): ROS2's
+#:   embedded Euler step has R̂(−∞) = 1 − 1/γ = −2.4, so unfiltered its estimate of a stiff
+#:   component is larger than that component itself (Hairer and Wanner, Solving ODEs II,
+#:   section IV.8, filter the estimate of RADAU5 in the same way);
+#: - ``rejections_renew`` rejections in a row renew the Jacobian (a stale W is then suspected);
+#: - the next step is h · clip(safety · norm^(−1/(q+1)), shrink_min, growth_max).
 CONTROLLER = {
     "refactor_up": 1.0001,
     "refactor_down": 0.9999,
-    "refactor_ahead": 1.0,
     "filter_error": 1.0,
     "rejections_renew": 3.0,
     "safety": 0.9,
@@ -120,19 +147,18 @@ P_RECORD_INTERVAL = 3  #: 1 / output rate [s]
 P_SAMPLE_TIME = 4  #: EDCS sample period [s]
 P_REFACTOR_UP = 5
 P_REFACTOR_DOWN = 6
-P_REFACTOR_AHEAD = 7
-P_FILTER_ERROR = 8
-P_REJECTIONS_RENEW = 9
-P_SAFETY = 10
-P_SHRINK_MIN = 11
-P_GROWTH_MAX = 12
-P_HOLD_GROWTH = 13
-N_SETTINGS = 14
+P_FILTER_ERROR = 7
+P_REJECTIONS_RENEW = 8
+P_SAFETY = 9
+P_SHRINK_MIN = 10
+P_GROWTH_MAX = 11
+P_HOLD_GROWTH = 12
+N_SETTINGS = 13
 CONTROLLER_SLOTS = {
     "refactor_up": P_REFACTOR_UP, "refactor_down": P_REFACTOR_DOWN,
-    "refactor_ahead": P_REFACTOR_AHEAD, "filter_error": P_FILTER_ERROR,
-    "rejections_renew": P_REJECTIONS_RENEW, "safety": P_SAFETY, "shrink_min": P_SHRINK_MIN,
-    "growth_max": P_GROWTH_MAX, "hold_growth": P_HOLD_GROWTH,
+    "filter_error": P_FILTER_ERROR, "rejections_renew": P_REJECTIONS_RENEW,
+    "safety": P_SAFETY, "shrink_min": P_SHRINK_MIN, "growth_max": P_GROWTH_MAX,
+    "hold_growth": P_HOLD_GROWTH,
 }
 
 # columns of the optional step log (one row per attempt, while it has room)
@@ -214,6 +240,19 @@ def _record(record_index, t, state, diagnostics, bogie_authority, record_time, r
             record_diag[record_index, w, c] = diagnostics[w, c]
     for b in range(bogie_authority.size):
         record_authority[record_index, b] = bogie_authority[b]
+
+
+@kernel
+def _interpolate(theta, h, y0, f0, y1, f1, out):
+    """Cubic Hermite interpolant of a step of length h at θ ∈ [0, 1] into ``out``."""
+    theta2 = theta * theta
+    theta3 = theta2 * theta
+    c00 = 2.0 * theta3 - 3.0 * theta2 + 1.0
+    c10 = (theta3 - 2.0 * theta2 + theta) * h
+    c01 = 3.0 * theta2 - 2.0 * theta3
+    c11 = (theta3 - theta2) * h
+    for k in range(y0.size):
+        out[k] = c00 * y0[k] + c10 * f0[k] + c01 * y1[k] + c11 * f1[k]
 
 
 @kernel
@@ -306,16 +345,12 @@ def _edcs_samples(t0, t1, torque1, speed1, edcs, sampling, bogie_authority, samp
 
 
 @kernel
-def _next_stop(t, t_end, state, k1, record_index, n_records, control, settings, stops, edcs_on,
-               edcs_state):
-    """(time, kind) of the first stop after t (see the module docstring)."""
+def _next_stop(t, t_end, state, k1, control, settings, stops, edcs_on, edcs_state):
+    """(time, kind) of the first stop after t (see the module docstring); ``t_end`` is one
+    (inf: none)."""
     position_stops, position_next, time_stops, time_next, index_s, index_speed = stops
     stop = t_end
     kind = STOP_EXACT
-    if record_index < n_records:
-        record = record_index * settings[P_RECORD_INTERVAL]
-        if record < stop:
-            stop = record
     if control[A_EDCS_STOP] > t + TIME_EPS and control[A_EDCS_STOP] < stop:
         stop = control[A_EDCS_STOP]
     if edcs_on:
@@ -366,6 +401,7 @@ def _pass_stops(t, state, stops):
 def run_adaptive(
     t,
     t_end,
+    final,
     state,
     record_index,
     record_time,
@@ -392,12 +428,17 @@ def run_adaptive(
     log,
     log_count,
 ):
-    """Advance from (t, state) to ``t_end`` with error-controlled ROS34PW2 steps, in place.
+    """Advance from (t, state) with error-controlled Rosenbrock-W steps, in place, to the first
+    accepted step at or past ``t_end`` (``final``: the last step ends on t_end exactly).
 
     Returns (t, record_index, status). Records (into ``record_*``) every record instant
-    k · settings[P_RECORD_INTERVAL] reached, t_end included. ``work`` = (k1, k_next, y_new,
-    stage point, stage derivative, error, diagnostics, diagnostics at the step's end,
-    diagnostics of the stages). ``sampling`` = (EDCS sample period (unused: settings), next
+    k · settings[P_RECORD_INTERVAL] passed, by dense output: the cubic Hermite interpolant of
+    the step (states and derivatives at both ends, third order) and the right-hand side at it
+    for the forces, so that the trajectory does not depend on the output rate.
+
+    ``work`` = (k1, k_next, y_new, stage point, stage derivative, error, diagnostics,
+    diagnostics at the step's end, diagnostics of the stages, torque references and wheel
+    speeds at the step's end). ``sampling`` = (EDCS sample period (unused: settings), next
     sample index [1], previous torque references, previous wheel speeds, interpolated torque
     references, interpolated wheel speeds, saved EDCS state, saved ring slots, saved counters
     [3]). ``jacobian`` = (authority per axle and saturated flag per wheel at the last update,
@@ -408,7 +449,8 @@ def run_adaptive(
     arrays. ``safety`` as in :func:`tramdyn.sim.integrate.run_chunk`. ``log`` (rows × N_LOG)
     receives one row per attempted step while ``log_count[0]`` is below its size.
     """
-    k1, k_next, y_new, stage, k_stage, error, diagnostics, diag_next, diag_stage = work
+    (k1, k_next, y_new, stage, k_stage, error, diagnostics, diag_next, diag_stage, torque_now,
+     speed_now) = work
     n = state.size
     stage_a, stage_c, stage_m, stage_e, stage_time, gamma, embedded_order, stages = tableau
     exponent = -1.0 / (embedded_order + 1.0)
@@ -442,14 +484,13 @@ def run_adaptive(
     _copy(wheel_speed, speed_prev)
     _pass_stops(t, state, stops)
 
-    while True:
-        if record_index < n_records:
-            if t >= record_index * settings[P_RECORD_INTERVAL] - 1e-9:
-                _record(record_index, t, state, diagnostics, bogie_authority, record_time,
-                        record_state, record_diag, record_authority)
-                record_index += 1
-        if t >= t_end - TIME_EPS:
-            break
+    interval = settings[P_RECORD_INTERVAL]
+    if record_index < n_records and t >= record_index * interval - 1e-9:
+        _record(record_index, t, state, diagnostics, bogie_authority, record_time,
+                record_state, record_diag, record_authority)
+        record_index += 1
+    end_stop = t_end if final else math.inf
+    while t < t_end - TIME_EPS:
         # -- the matrices ------------------------------------------------------------------
         refresh = control[A_FORCE_JACOBIAN] != 0.0 or control[A_FACTOR_STEP] == 0.0
         if t - control[A_JACOBIAN_TIME] >= settings[P_JACOBIAN_INTERVAL]:
@@ -466,8 +507,8 @@ def run_adaptive(
                 refresh = True
         # -- the step size ----------------------------------------------------------------
         h = min(control[A_STEP], max_step)
-        stop, kind = _next_stop(t, t_end, state, k1, record_index, n_records, control, settings,
-                                stops, edcs_on, edcs_state)
+        stop, kind = _next_stop(t, end_stop, state, k1, control, settings, stops, edcs_on,
+                                edcs_state)
         landing = False
         if kind != STOP_EXACT and stop - t <= 2.0 * MARGIN:
             # a discontinuity as good as reached: step over it and start afresh behind it
@@ -481,7 +522,7 @@ def run_adaptive(
             rhs(t, state, k1, *args, diagnostics)
             counters[C_RHS] += 1
             continue
-        if stop - t <= h:
+        if stop - t <= h * (1.0 + 1e-9):
             h = stop - t
             landing = True
             if kind != STOP_EXACT:
@@ -500,16 +541,16 @@ def run_adaptive(
             matrices = 1.0
             control[A_JACOBIAN_TIME] = t
             control[A_FORCE_JACOBIAN] = 0.0
-            factor_blocks(gamma * settings[P_REFACTOR_AHEAD] * h, blocks, counters)
-            control[A_FACTOR_STEP] = settings[P_REFACTOR_AHEAD] * h
+            factor_blocks(gamma * h, blocks, counters)
+            control[A_FACTOR_STEP] = h
         else:
             factor_step = control[A_FACTOR_STEP]
             if h > settings[P_REFACTOR_UP] * factor_step or (
                 h < settings[P_REFACTOR_DOWN] * factor_step and not landing
             ):
-                factor_blocks(gamma * settings[P_REFACTOR_AHEAD] * h, blocks, counters)
+                factor_blocks(gamma * h, blocks, counters)
                 matrices = 2.0
-                control[A_FACTOR_STEP] = settings[P_REFACTOR_AHEAD] * h
+                control[A_FACTOR_STEP] = h
         # -- one step (W = (h_f / h) J: the factorised matrices serve any h near h_f) --------
         gamma_h = gamma * h
         for i in range(n_stages):
@@ -542,6 +583,7 @@ def run_adaptive(
             # (I − γ h_f W)⁻¹ on the estimate: bounded for the stiff components, where the
             # embedded solution (not L-stable) differs from the L-stable one by O(1)
             solve_blocks(blocks, error)
+        # max norm: a flange impact on one wheel is not averaged away by the other states
         norm = 0.0
         worst = -1
         for k in range(n):
@@ -586,14 +628,35 @@ def run_adaptive(
                 )
         status = rhs(t_new, y_new, k_next, *args, diag_next)
         counters[C_RHS] += 1
+        _copy(torque_reference, torque_now)
+        _copy(wheel_speed, speed_now)
+        # -- records in (t, t_new]: dense output (the authority is the step's) ---------------
+        records_before = record_index
+        span = t_new - t
+        while record_index < n_records:
+            t_record = record_index * interval
+            if t_record > t_new + 1e-12:
+                break
+            if t_record >= t_new - 1e-12 or span <= 0.0:
+                _record(record_index, t_new, y_new, diag_next, bogie_authority, record_time,
+                        record_state, record_diag, record_authority)
+            else:
+                theta = min(1.0, max(0.0, (t_record - t) / span))
+                _interpolate(theta, span, state, k1, y_new, k_next, stage)
+                rhs(t_record, stage, k_stage, *args, diag_stage)
+                counters[C_RHS] += 1
+                _record(record_index, t_record, stage, diag_stage, bogie_authority,
+                        record_time, record_state, record_diag, record_authority)
+            record_index += 1
         moved = False
         if edcs_on and sampling[1][0] * sample_time <= t_new + TIME_EPS:
             samples = int(math.floor(t_new / sample_time + 1e-9)) - sampling[1][0] + 1
             _edcs_snapshot(edcs, sampling, samples)
-            inside, moved = _edcs_samples(t, t_new, torque_reference, wheel_speed, edcs, sampling,
+            inside, moved = _edcs_samples(t, t_new, torque_now, speed_now, edcs, sampling,
                                           bogie_authority, sample_time)
             if inside >= 0.0:
                 _edcs_restore(edcs, sampling, bogie_authority)
+                record_index = records_before
                 control[A_EDCS_STOP] = inside
                 counters[C_EDCS_REDOS] += 1
                 if log_count[0] > 0 and log_count[0] <= log.shape[0]:
@@ -608,8 +671,10 @@ def run_adaptive(
         if moved:  # the authority moved at t: the next step starts from the new one
             rhs(t, state, k1, *args, diagnostics)
             counters[C_RHS] += 1
-        _copy(torque_reference, torque_prev)
-        _copy(wheel_speed, speed_prev)
+            _copy(torque_reference, torque_now)
+            _copy(wheel_speed, speed_now)
+        _copy(torque_now, torque_prev)
+        _copy(speed_now, speed_prev)
         _pass_stops(t, state, stops)
         counters[C_ACCEPTED] += 1
         if landing:

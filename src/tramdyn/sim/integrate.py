@@ -157,6 +157,49 @@ def lu_factor(matrix, n, pivots):
 
 
 @kernel
+def invert_in_place(matrix, n, pivots):
+    """``matrix[:n, :n]`` ← its inverse, by Gauss-Jordan elimination with partial pivoting.
+
+    Returns False for a singular matrix (a zero pivot; the matrix is then left part-reduced).
+    """
+    for k in range(n):
+        best = k
+        largest = abs(matrix[k, k])
+        for i in range(k + 1, n):
+            if abs(matrix[i, k]) > largest:
+                largest = abs(matrix[i, k])
+                best = i
+        pivots[k] = best
+        if largest == 0.0:
+            return False
+        if best != k:
+            for j in range(n):
+                swap = matrix[k, j]
+                matrix[k, j] = matrix[best, j]
+                matrix[best, j] = swap
+        inverse = 1.0 / matrix[k, k]
+        matrix[k, k] = 1.0
+        for j in range(n):
+            matrix[k, j] *= inverse
+        for i in range(n):
+            if i != k:
+                factor = matrix[i, k]
+                if factor != 0.0:
+                    matrix[i, k] = 0.0
+                    for j in range(n):
+                        matrix[i, j] -= factor * matrix[k, j]
+    # the row swaps of the elimination are column swaps of the inverse, in reverse order
+    for k in range(n - 1, -1, -1):
+        p = pivots[k]
+        if p != k:
+            for i in range(n):
+                swap = matrix[i, k]
+                matrix[i, k] = matrix[i, p]
+                matrix[i, p] = swap
+    return True
+
+
+@kernel
 def lu_solve(lu, n, pivots, x):
     """Solve (LU) x = b in place (``x`` holds b on entry), with the pivots of :func:`lu_factor`."""
     for k in range(n):
@@ -246,21 +289,19 @@ def factor_blocks(gamma_dt, blocks, counters):
     # the explicit inverse of every block: a solve is then one dense matrix-vector product,
     # summed column by column so that the inner loop has no dependency chain and vectorises
     # (row-wise dot products and forward/back substitution are bound by the latency of their
-    # running sums: about 3 µs per step on module-a, as much as a right-hand side)
+    # running sums: about 3 µs per step on module-a, as much as a right-hand side). It is
+    # stored transposed (column j contiguous), i.e. it is the inverse of the transposed block,
+    # computed in place by Gauss-Jordan elimination: n³ multiply-adds, against 7n³/3 for an LU
+    # factorisation followed by n solves (the error-controlled method re-factorises often)
     inverses = blocks[10]
-    local = blocks[9]
     for b in range(n_blocks):
         n = block_size[b]
-        ok[b] = lu_factor(matrices[b], n, pivots[b])
+        for i in range(n):
+            for k in range(n):
+                inverses[b, k, i] = matrices[b, i, k]
+        ok[b] = invert_in_place(inverses[b], n, pivots[b])
         if not ok[b]:
             counters[C_FACTOR_FAILURES] += 1
-            continue
-        for j in range(n):
-            for i in range(n):
-                local[i] = 1.0 if i == j else 0.0
-            lu_solve(matrices[b], n, pivots[b], local)
-            for i in range(n):
-                inverses[b, j, i] = local[i]  # stored transposed: column j is contiguous
     counters[C_FACTORIZATIONS] += 1
 
 

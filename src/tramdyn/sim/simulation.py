@@ -57,7 +57,7 @@ STATUS_TEXT = {
 }
 
 #: the error-controlled methods (tramdyn.sim.adaptive); the default comes first
-ADAPTIVE_METHODS = ("ros34pw2-adaptive", "ros2-adaptive")
+ADAPTIVE_METHODS = ("ros2-adaptive", "ros34pw2-adaptive")
 METHODS = ADAPTIVE_METHODS + FIXED_METHODS
 
 INTEGRATOR_TEXT = {
@@ -79,10 +79,11 @@ INTEGRATOR_TEXT = {
 class SolverSpec:
     """Time-step settings."""
 
-    #: "ros34pw2-adaptive": error-controlled Rosenbrock-W method (default, tramdyn.sim.adaptive);
-    #: fixed steps: "ros2", "ros34pw2" (Rosenbrock-W with per-axle Jacobian blocks), "rk4"
-    #: (classical explicit Runge-Kutta, the tight reference of the accuracy checks)
-    method: str = "ros2"
+    #: "ros2-adaptive": error-controlled ROS2 (default, :mod:`tramdyn.sim.adaptive`);
+    #: "ros34pw2-adaptive": error-controlled ROS34PW2; fixed steps: "ros2", "ros34pw2"
+    #: (Rosenbrock-W with per-axle Jacobian blocks), "rk4" (classical explicit Runge-Kutta,
+    #: the tight reference of the accuracy checks)
+    method: str = "ros2-adaptive"
     #: [s]; fixed-step methods: the step (None: chosen from the speed, ``auto_time_step``);
     #: adaptive: the first step (None: ``FIRST_STEP``)
     time_step: float | None = None
@@ -93,13 +94,19 @@ class SolverSpec:
     #: derailment criterion: Y/Q above ``yq_limit`` over ``yq_distance`` metres stops the run
     yq_limit: float = 1.5
     yq_distance: float = 2.0
-    #: adaptive: relative tolerance of the body coordinates, body velocities and drive states
-    rtol: float = 1e-3
-    #: adaptive: absolute tolerances by state group (see ``tolerance_arrays``)
-    atol_positions: float = 1e-6  #: body coordinates and vehicle position [m, rad]
-    atol_velocities: float = 1e-4  #: body velocities and vehicle speed [m/s, rad/s]
-    atol_spins: float = 1e-4  #: wheel spins [rad/s]
-    atol_drive: float = 1e-4  #: drive states, as a fraction of each one's scale [-]
+    #: adaptive: relative tolerance of the body coordinates, body velocities and drive states,
+    #: and absolute tolerances by state group (``tolerance_arrays``). The defaults are the
+    #: loosest of a scan that keep the frictional energy per bogie within 0.2 % and B1's
+    #: single-wheel force peaks within 3 % of rk4 at 1/24 ms on ``edcs`` (tram35, module-a)
+    #: and the IRW tangent energies within 2 % (seeds 1-3); docs/performance.md
+    rtol: float = 3e-3
+    atol_positions: float = 3e-6  #: body coordinates and vehicle position [m, rad]
+    #: body velocities and vehicle speed [m/s, rad/s]: 1e-4 m/s is a creepage of 1e-5 at
+    #: 10 m/s, 5 % of an IRW's creepages on tangent track; the axles' vertical and roll
+    #: velocities (the Hertz contact modes) set the step with it
+    atol_velocities: float = 1e-4
+    atol_spins: float = 3e-4  #: wheel spins [rad/s] (a creepage of 1e-5 at 10 m/s)
+    atol_drive: float = 3e-4  #: drive states, as a fraction of each one's scale [-]
     max_step: float = 2.5e-3  #: adaptive: longest step [s]
     min_step: float = 1e-8  #: adaptive: a rejected step below this stops the run [s]
 
@@ -805,7 +812,8 @@ class Simulation:
         return float(params[C_TIME_STEP]) if params is not None else self.time_step
 
     def tolerance_arrays(self) -> tuple[np.ndarray, np.ndarray]:
-        """(atol, rtol) per state of the error-controlled method, by state group.
+        """(atol, rtol) per state of the error-controlled method, by state group: a state's
+        error estimate is compared with atol + rtol · |y|.
 
         Body coordinates: ``atol_positions`` [m, rad] and ``rtol``; body velocities:
         ``atol_velocities`` [m/s, rad/s] and ``rtol``; wheel spins: ``atol_spins`` [rad/s] and
@@ -852,8 +860,9 @@ class Simulation:
         """(vehicle positions [m], times [s]) at which the right-hand side is not smooth.
 
         Positions: where any body's track frame (at s + x0 of the body) passes a segment
-        boundary of the layout, and the edges of position-based torque-program windows (with
-        their ramps' ends); times: the same edges of time-based windows. Sorted, unique.
+        boundary of the layout, where an axle passes a grid point of the irregularity (linear
+        between them), and the edges of position-based torque-program windows (with their
+        ramps' ends); times: the same edges of time-based windows. Sorted, unique.
         """
         from tramdyn.drive.torque_program import A_BASIS, BASIS_TIME
 
@@ -872,6 +881,18 @@ class Simulation:
                 times.append(np.array(edges))
             else:
                 positions.append(np.array(edges))
+        irregularity = self.irregularity
+        table = np.asarray(irregularity.table)
+        if table.size and np.any(table[:, :8] != 0.0):
+            # the rails are linear between the grid points: their slopes (and so the contact
+            # velocities) step where an axle passes one. Landing there matters: tangent, IRW,
+            # seed 2, default tolerances: B2 frictional energy −16.7 % against rk4 at 1/24 ms
+            # without, +1.4 % with (docs/performance.md)
+            nodes = float(irregularity.s_start) + float(irregularity.step) * np.arange(
+                table.shape[0]
+            )
+            axles = np.unique(np.asarray(self.vehicle.body_x0)[self.vehicle.axle_body])
+            positions.append((nodes[:, None] - axles[None, :]).ravel())
         position_stops = np.unique(np.concatenate(positions))
         time_stops = np.unique(np.concatenate(times)) if times else np.zeros(0)
         return position_stops, time_stops[time_stops > 0.0]
@@ -914,10 +935,11 @@ class Simulation:
         settings[P_RECORD_INTERVAL] = interval
         settings[P_SAMPLE_TIME] = sample_time
         for key, value in CONTROLLER.items():
-            settings[CONTROLLER_SLOTS[key]] = value
+            if key in CONTROLLER_SLOTS:
+                settings[CONTROLLER_SLOTS[key]] = value
         a, c, m, e, stage_time, gamma, order = embedded_tableau(solver.method.split("-")[0])
         tableau = (a, c, m, e, stage_time, gamma, float(order), np.zeros((m.size, n)))
-        atol, rtol = self.tolerance_arrays()
+        tolerance = self.tolerance_arrays()
         position_stops, time_stops = self.discontinuities()
         blocks = allocate_blocks(self.jacobian_blocks(), n, n_wheels, self.index_speed)
         edcs_on = self.drive.mode == "edcs"
@@ -946,7 +968,7 @@ class Simulation:
             work = (
                 np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
                 np.zeros((n_wheels, N_DIAG)), np.zeros((n_wheels, N_DIAG)),
-                np.zeros((n_wheels, N_DIAG)),
+                np.zeros((n_wheels, N_DIAG)), np.zeros(n_wheels), np.zeros(n_wheels),
             )
             stops = (
                 position_stops, np.zeros(1, dtype=np.int64), time_stops,
@@ -959,12 +981,12 @@ class Simulation:
             )
             return buffers, edcs, sampling, control, work, stops, jacobian, safety
 
-        def call(t, t_end, state, record_index, records, parts, counters):
+        def call(t, t_end, final, state, record_index, records, parts, counters):
             _, edcs, sampling, control, work, stops, jacobian, safety = parts
             return run_adaptive(
-                t, t_end, state, record_index, *records, self._args, work, edcs_on, edcs,
+                t, t_end, final, state, record_index, *records, self._args, work, edcs_on, edcs,
                 self.wheel_speed, self.torque_reference, bogie_authority, sampling, safety,
-                blocks, jacobian, tableau, (atol, rtol), stops, control, settings, counters,
+                blocks, jacobian, tableau, tolerance, stops, control, settings, counters,
                 self.step_log, self._step_log_count,
             )
 
@@ -976,7 +998,7 @@ class Simulation:
             self.step_log = np.zeros((0, N_LOG))
         self._step_log_count = np.zeros(1, dtype=np.int64)
         call(
-            0.0, 1e-6, probe, 0,
+            0.0, 1e-6, True, probe, 0,
             (np.zeros(1), np.zeros((1, n)), np.zeros((1, n_wheels, N_DIAG)),
              np.zeros((1, n_bogies))),
             fresh(1e-6), np.zeros(N_COUNTERS, dtype=np.int64),
@@ -1002,12 +1024,14 @@ class Simulation:
         interrupted = False
         wall_start = time.perf_counter()
         while t < self.duration - 1e-12:
+            # chunk ends are not stops (the steps run past them) except the last, the duration
             t_end = min(self.duration, t + solver.chunk)
-            if self.duration - t_end < 1e-9:
+            final = self.duration - t_end < 0.5 * solver.chunk
+            if final:
                 t_end = self.duration
             try:
-                t, record_index, status = call(t, t_end, state, record_index, records, parts,
-                                               counters)
+                t, record_index, status = call(t, t_end, final, state, record_index, records,
+                                               parts, counters)
                 if progress is not None:
                     progress(t, self.duration)
             except KeyboardInterrupt:  # Ctrl-C or SIGTERM (the CLI turns it into this)
