@@ -13,8 +13,10 @@ Sections (flags; any subset, the JSON ``bench/results/performance.json`` keeps t
               equilibrium timed apart; steps, right-hand sides (RHS), Jacobians, µs per RHS and
               per step; best and median of ``--repeat`` runs.
   --accuracy  b. frictional energy per bogie, peak |lateral force| per wheel of the leading
-              bogie and peak Y/Q against a tight reference (rk4 at 1/12 ms, cached in
-              ``bench/results/performance_reference.json`` until the engine's source changes).
+              bogie and peak Y/Q against a tight reference (rk4 at 1/24 ms, cached in
+              ``bench/results/performance_reference.json`` until the engine's source changes),
+              on ``edcs`` (tram35, module-a) and on the ``tangent`` preset with IRWs (seeds
+              1-3).
   --scaling   c. wall time against simulated time (10, 20, 40 s) and against vehicle size
               (layouts A, ABA, ABABA, ABABABA), with linear fits.
   --ivp       d. the same RHS driven by ``scipy.integrate.solve_ivp`` (RK45, LSODA, BDF) over
@@ -59,10 +61,11 @@ THREAD_VARIABLES = ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREAD
                     "MKL_NUM_THREADS")
 SECTIONS = ("realtime", "accuracy", "scaling", "ivp", "startup", "memory", "kernels")
 PRESET = "edcs"
-#: the tight reference of the accuracy section: rk4 at 1/12 ms (4x finer than rk4's 1/3 ms)
-REFERENCE_STEP = 1.0 / 12000.0
-#: its own check: the same at 1/6 ms (their difference bounds the reference's step error)
-REFERENCE_CHECK_STEP = 1.0 / 6000.0
+#: the tight reference of the accuracy section: rk4 at 1/24 ms (issue 19; 8x finer than rk4's
+#: default 1/3 ms)
+REFERENCE_STEP = 1.0 / 24000.0
+#: its own check: the same at 1/12 ms (their difference bounds the reference's step error)
+REFERENCE_CHECK_STEP = 1.0 / 12000.0
 #: R^2 of a linear fit from which the scaling counts as linear
 LINEAR_R2 = 0.99
 
@@ -192,11 +195,11 @@ def overrides_for(vehicle: str = "tram35", layout: str | None = None, duration: 
     return overrides
 
 
-def build(overrides: list[str]):
+def build(overrides: list[str], preset: str = PRESET):
     from tramdyn.scenarios.build import build_simulation
     from tramdyn.scenarios.schema import load_scenario
 
-    scenario = load_scenario(PRESET, overrides)
+    scenario = load_scenario(preset, overrides)
     start = time.perf_counter()
     simulation = build_simulation(scenario)
     return scenario, simulation, time.perf_counter() - start
@@ -408,6 +411,11 @@ def section_realtime(options) -> dict:
                 "wall_s_best": min(walls),
                 "wall_s_median": statistics.median(walls),
                 "n_steps": last["n_steps"],
+                "n_rejected": last["counters"].get("n_rejected", 0),
+                "min_step_ms": 1e3 * float(data.attrs.get("min_step_s",
+                                                          last["time_step_ms"] / 1e3)),
+                "max_step_ms": 1e3 * float(data.attrs.get("max_step_s",
+                                                          last["time_step_ms"] / 1e3)),
                 "n_rhs": last["n_rhs"],
                 "n_rhs_estimated": last["n_rhs_estimated"],
                 "n_jacobians": last["n_jacobians"],
@@ -438,7 +446,15 @@ def section_realtime(options) -> dict:
 # ----------------------------------------------------------------------------------------------
 # b. accuracy against a tight reference
 # ----------------------------------------------------------------------------------------------
-ACCURACY_CASES = (("tram35", None), ("module-a", None))
+#: (vehicle, layout, preset, extra overrides, label): issue 19's cases
+ACCURACY_CASES = (
+    ("tram35", None, PRESET, (), "tram35"),
+    ("module-a", None, PRESET, (), "module-a"),
+    *(("tram35", None, "tangent", ("drive.mode=irw", f"track.irregularity.seed={seed}"),
+       f"tangent IRW seed {seed}") for seed in (1, 2, 3)),
+)
+#: the tangent preset's own duration
+TANGENT_DURATION = 10.0
 
 
 def engine_digest() -> str:
@@ -459,11 +475,14 @@ def engine_digest() -> str:
     return digest.hexdigest()[:16]
 
 
-def reference_metrics(vehicle: str, layout: str | None, duration: float, options) -> dict:
+def reference_metrics(vehicle: str, layout: str | None, duration: float, options,
+                      preset: str = PRESET, extra: tuple = ()) -> dict:
     """The tight reference of a case (and its half-as-tight check), from the cache if valid."""
     default, known = solver_methods()
     method = "rk4" if "rk4" in known else None
     name = f"{vehicle}-{layout or 'own'}-{duration:g}s"
+    if preset != PRESET or extra:
+        name = "-".join([preset, *extra, name]).replace("=", "_")
     cache_path = options.reference_cache
     cache = json.loads(cache_path.read_text()) if cache_path.is_file() else {}
     digest = engine_digest()
@@ -476,15 +495,16 @@ def reference_metrics(vehicle: str, layout: str | None, duration: float, options
             return entry
     results = {}
     for label, step in (("reference", REFERENCE_STEP), ("check", REFERENCE_CHECK_STEP)):
-        print(f"  computing the {label} of {name}: rk4 at {1e3 * step:.4f} ms ...", flush=True)
-        overrides = overrides_for(vehicle, layout, duration, method, step)
-        _, simulation, _ = build(overrides)
+        print(f"  computing the {label} of {name}: rk4 at {1e3 * step:.5f} ms ...", flush=True)
+        overrides = [*overrides_for(vehicle, layout, duration, method, step), *extra]
+        _, simulation, _ = build(overrides, preset)
         data = timed_run(simulation)
         results[label] = {"overrides": overrides, "metrics": run_metrics(data),
                           "stats": step_statistics(data)}
     entry = {
         "engine_digest": digest,
         "computed_at": now(),
+        "preset": preset,
         "method": "rk4",
         "time_step_s": REFERENCE_STEP,
         "check_time_step_s": REFERENCE_CHECK_STEP,
@@ -501,40 +521,48 @@ def reference_metrics(vehicle: str, layout: str | None, duration: float, options
 
 def section_accuracy(options) -> dict:
     methods = chosen_methods(options.methods)
-    duration = options.duration
     rows = []
-    for vehicle, layout in ACCURACY_CASES:
-        reference = reference_metrics(vehicle, layout, duration, options)
+    for vehicle, layout, preset, extra, label_case in ACCURACY_CASES:
+        duration = options.duration if preset == PRESET else min(options.duration,
+                                                                  TANGENT_DURATION)
+        reference = reference_metrics(vehicle, layout, duration, options, preset, extra)
         for method in methods:
             key = (vehicle, layout, method or "rk4", duration)
-            metrics = _RUN_METRICS.get(key)
+            metrics = _RUN_METRICS.get(key) if preset == PRESET else None
+            stats = None
             if metrics is None:
-                _, simulation, _ = build(overrides_for(vehicle, layout, duration, method))
+                _, simulation, _ = build(
+                    [*overrides_for(vehicle, layout, duration, method), *extra], preset)
                 data = timed_run(simulation)
                 metrics = run_metrics(data)
+                stats = step_statistics(data)
                 label = method_label(method, data.attrs)
             else:
                 label = key[2]
             step_ms = metrics["time_step_ms"]
             errors = relative_errors(metrics, reference["reference"]["metrics"])
             rows.append({
-                "vehicle": vehicle, "layout": layout, "method": label, "time_step_ms": step_ms,
-                "metrics": metrics, "errors": errors,
+                "vehicle": vehicle, "layout": layout, "case": label_case, "preset": preset,
+                "overrides": list(extra), "duration_s": duration, "method": label,
+                "time_step_ms": step_ms, "metrics": metrics, "errors": errors,
+                "counters": (stats or {}).get("counters"),
                 "reference": {k: reference[k] for k in ("computed_at", "engine_digest",
                                                         "reused", "stale", "time_step_s")},
                 "reference_metrics": reference["reference"]["metrics"],
                 "reference_check": reference["check_vs_reference"],
             })
-            print(f"  {vehicle:<8} {label:<5} energy max |err| "
-                  f"{100 * errors['frictional_energy_max_abs']:.3f} %  peak |Fy| max |err| "
+            print(f"  {label_case:<18} {label:<17} energy max |err| "
+                  f"{100 * errors['frictional_energy_max_abs']:.3f} % (B1 "
+                  f"{100 * errors['frictional_energy']['B1']:+.3f} %)  peak |Fy| max |err| "
                   f"{100 * errors['peak_lateral_force_max_abs']:.3f} %  peak Y/Q err "
                   f"{100 * errors['peak_yq']:+.3f} %  (reference "
-                  f"{'cached' if reference['reused'] else 'computed'}; its check at 1/6 ms: "
+                  f"{'cached' if reference['reused'] else 'computed'}; its check at 1/12 ms: "
                   f"{100 * reference['check_vs_reference']['frictional_energy_max_abs']:.4f} %)",
                   flush=True)
-    return {"preset": PRESET, "duration_s": duration, "rows": rows,
+    return {"preset": PRESET, "duration_s": options.duration, "rows": rows,
             "default_method": default_label(rows), "reference_method": "rk4",
-            "reference_time_step_s": REFERENCE_STEP}
+            "reference_time_step_s": REFERENCE_STEP,
+            "reference_check_time_step_s": REFERENCE_CHECK_STEP}
 
 
 # ----------------------------------------------------------------------------------------------
@@ -950,7 +978,9 @@ def default_label(rows: list[dict]) -> str | None:
 
 
 def targets(report: dict) -> list[dict]:
-    """Each target of issue 8 with the measured value and pass / fail (None: not measured)."""
+    """Each target of issues 8 and 19 with the measured value and pass / fail (None: not
+    measured). The real-time and accuracy targets are issue 19's (they replace issue 8's 5x,
+    50x and 1 %)."""
     sections = report.get("sections", {})
     out = []
 
@@ -959,7 +989,7 @@ def targets(report: dict) -> list[dict]:
                     "note": note})
 
     realtime = sections.get("realtime")
-    for vehicle, limit in (("tram35", 5.0), ("module-a", 50.0)):
+    for vehicle, limit in (("tram35", 30.0), ("module-a", 150.0)):
         row = None
         if realtime:
             method = realtime.get("default_method")
@@ -982,14 +1012,28 @@ def targets(report: dict) -> list[dict]:
         method = accuracy.get("default_method")
         rows = [r for r in accuracy["rows"] if r["method"] == method]
     if accuracy and rows:
-        worst = max(r["errors"]["frictional_energy_max_abs"] for r in rows)
+        edcs = [r for r in rows if r.get("preset", PRESET) == PRESET]
+        tangent = [r for r in rows if r.get("preset") == "tangent"]
         stale = any(r["reference"]["stale"] for r in rows)
-        add("frictional energy per bogie against the tight reference",
-            "within 1 % (every bogie, tram35 and module-a)",
-            f"{100 * worst:.3f} % worst ({method})", worst <= 0.01 and not stale,
-            "reference stale (engine changed since)" if stale else quick_note(accuracy))
+        note = "reference stale (engine changed since)" if stale else quick_note(accuracy)
+        worst = max(r["errors"]["frictional_energy_max_abs"] for r in edcs)
+        add("frictional energy per bogie against rk4 at 1/24 ms, edcs",
+            "within 0.2 % (every bogie, tram35 and module-a)",
+            f"{100 * worst:.3f} % worst ({method})", worst <= 0.002 and not stale, note)
+        peak = max(r["errors"]["peak_lateral_force_max_abs"] for r in edcs)
+        add("B1's single-wheel peak lateral forces against rk4 at 1/24 ms, edcs",
+            "within 3 % (tram35 and module-a)", f"{100 * peak:.2f} % worst ({method})",
+            peak <= 0.03 and not stale, note)
+        if tangent:
+            b1 = [abs(r["errors"]["frictional_energy"]["B1"]) for r in tangent]
+            every = max(r["errors"]["frictional_energy_max_abs"] for r in tangent)
+            add("IRW tangent frictional energy (B1, the reproduction's number) against rk4 at "
+                "1/24 ms", "within 2 % on seeds 1-3",
+                f"B1 {100 * max(b1):.2f} % worst ({method}); every bogie {100 * every:.2f} %",
+                max(b1) <= 0.02 and not stale, note)
     else:
-        add("frictional energy per bogie against the tight reference", "within 1 %", "–", None)
+        add("frictional energy per bogie against the tight reference", "within 0.2 %", "–",
+            None)
     startup = sections.get("startup")
     if startup:
         cold = startup["cold"]["wall_s"]
@@ -1122,7 +1166,7 @@ def write_docs(report: dict, path: Path) -> None:
         "Wall times are those of the time stepping alone unless said otherwise: compilation or "
         "loading numba's cache, and the static equilibrium, are timed apart.",
         "",
-        "## Targets (issue 8)",
+        "## Targets (issues 8 and 19)",
         "",
     ]
     rows = [[t["name"], t["target"], t["measured"], verdict(t["pass"]), t["note"]]
@@ -1166,63 +1210,83 @@ def docs_realtime(section: dict | None) -> list[str]:
               "the first of the runs in the process (later cases reuse what is loaded). Core "
               "share = CPU time of the stepping over its wall time (below 1: another job had "
               "the core part of the time); sim s / CPU s is what a core of its own would give. "
-              "The targets use the wall-clock median.", ""]
+              "The targets use the wall-clock median. Steps: accepted steps; the smallest "
+              "includes steps shortened to end on a discontinuity or an EDCS sample; mean "
+              "step = simulated time over accepted steps.", ""]
     rows = []
     for r in section["rows"]:
         rows.append([
             r["vehicle"] + (f" layout {r['layout']}" if r["layout"] else ""), r["method"],
             f(r["realtime_factor_best"]), f(r["realtime_factor_median"]),
             f(r["realtime_factor_cpu_median"]), f(r["cpu_share_min"]),
-            f(r["wall_s_median"], 3), r["n_steps"],
+            f(r["wall_s_median"], 3), r["n_steps"], r.get("n_rejected", "–"),
             f"{r['n_rhs']}{'*' if r['n_rhs_estimated'] else ''}", f(r["n_jacobians"]),
-            f(r["time_step_ms"], 4), f(r["us_per_step_best"], 1), f(r["us_per_rhs_best"], 1),
+            f(r["time_step_ms"], 4), step_range(r), f(r["us_per_step_best"], 1),
+            f(r["us_per_rhs_best"], 1),
             f(r["compile_or_cache_load_s_first"]), f(r["equilibrium_s_median"]),
             f(r["build_s_median"]), r["status"]])
     lines += table(["vehicle", "method", "sim s / wall s best", "median",
                     "sim s / CPU s median", "core share (min)", "wall s (median)",
-                    "steps", "RHS", "Jacobians", "step ms", "µs/step", "µs/RHS", "load s",
+                    "steps (accepted)", "rejected", "RHS", "Jacobians", "mean step ms",
+                    "smallest / largest step ms", "µs/step", "µs/RHS", "load s",
                     "equilibrium s", "build s", "status"], rows)
     return lines
+
+
+def step_range(row: dict) -> str:
+    if "min_step_ms" not in row:
+        return "–"
+    return f"{row['min_step_ms']:.2g} / {row['max_step_ms']:.3g}"
 
 
 def docs_accuracy(section: dict | None) -> list[str]:
     lines = ["## b. Accuracy against a tight reference", ""]
     if not section:
         return lines + ["Not measured yet (`--accuracy`).", ""]
+    check_ms = 1e3 * section.get("reference_check_time_step_s",
+                                 2 * section["reference_time_step_s"])
     lines += [measured_line(section), "",
-              f"The `{PRESET}` case ({section['duration_s']:g} s) at the engine's own step "
-              f"against the same case with rk4 at {1e3 * section['reference_time_step_s']:.4f} "
-              "ms (computed once and cached in `bench/results/performance_reference.json` while "
-              "the engine's source is unchanged). Relative errors (test − reference) / "
-              "reference. Peaks from the recorded samples (200 Hz, the same instants in both "
-              "runs). The reference's own step error is bounded by the last columns: the same "
-              "rk4 at twice the step against it.", ""]
+              f"The `{PRESET}` case ({section['duration_s']:g} s; tram35 and module-a) and the "
+              "`tangent` case with IRWs (10 s, `drive.mode=irw`, irregularity seeds 1-3) with "
+              "the engine's integrators against the same case with rk4 at "
+              f"{1e3 * section['reference_time_step_s']:.4f} ms (computed once and cached in "
+              "`bench/results/performance_reference.json` while the engine's source is "
+              "unchanged). Relative errors (test − reference) / reference. Peaks from the "
+              "recorded samples (200 Hz, the same instants in both runs). The reference's own "
+              "step error is bounded by the last columns: the same rk4 at "
+              f"{check_ms:.4f} ms against it.", ""]
     rows = []
     for r in section["rows"]:
         e, c = r["errors"], r["reference_check"]
         energies = ", ".join(f"{b} {pct(x)}" for b, x in e["frictional_energy"].items())
         lateral = ", ".join(f"{w} {pct(x)}" for w, x in e["peak_lateral_force"].items())
-        rows.append([r["vehicle"], r["method"], energies, pct(e["frictional_energy_total"]),
-                     lateral, pct(e["peak_yq"]),
+        counters = r.get("counters") or {}
+        steps = (f"{counters['n_accepted']} / {counters.get('n_rejected', 0)}"
+                 if "n_accepted" in counters else "–")
+        rows.append([r.get("case", r["vehicle"]), r["method"], energies,
+                     pct(e["frictional_energy_total"]), lateral, pct(e["peak_yq"]),
+                     f(r["time_step_ms"], 4), steps,
                      f"{100 * c['frictional_energy_max_abs']:.4f} %",
                      f"{100 * c['peak_lateral_force_max_abs']:.4f} %"])
-    lines += table(["vehicle", "method", "frictional energy per bogie", "total energy",
-                    "peak abs(lateral force), leading bogie", "peak Y/Q",
-                    "reference check: energy", "reference check: peak force"], rows)
+    lines += table(["case", "method", "frictional energy per bogie", "total energy",
+                    "peak abs(lateral force), leading bogie", "peak Y/Q", "mean step ms",
+                    "steps accepted / rejected", "reference check: energy",
+                    "reference check: peak force"], rows)
     rows = []
     for r in section["rows"]:
         if r["method"] != section["rows"][0]["method"]:
             continue
         ref = r["reference_metrics"]
-        rows.append([r["vehicle"], ", ".join(f"{b} {1e-3 * x:.3f}" for b, x in
-                                             ref["frictional_energy_J"].items()),
+        rows.append([r.get("case", r["vehicle"]),
+                     ", ".join(f"{b} {1e-3 * x:.4f}" for b, x in
+                               ref["frictional_energy_J"].items()),
                      ", ".join(f"{w} {1e-3 * x:.2f}" for w, x in
                                ref["peak_lateral_force_N"].items()),
                      f"{ref['peak_yq']:.3f} ({ref['peak_yq_wheel']}, "
                      f"{ref['peak_yq_time_s']:.2f} s)",
                      "stale" if r["reference"]["stale"] else r["reference"]["computed_at"]])
     lines += ["Reference values:", ""]
-    lines += table(["vehicle", "frictional energy per bogie [kJ]",
+    lines += table(["case", "frictional energy per bogie [kJ]",
                     "peak abs(lateral force) [kN]", "peak Y/Q", "reference computed"], rows)
     return lines
 

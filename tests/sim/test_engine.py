@@ -150,9 +150,12 @@ def test_paper_section_2_curve_longitudinal_forces():
 def test_paper_section_2_tangent_irw_dissipates_more():
     """Tangent, 40 km/h, ERRI high: the IRW bogie dissipates more and meets the flanges more,
     judged on an ensemble of 10 irregularity seeds (one seed decides nothing: B1's
-    E_IRW / E_solid ranges 0.79-4.4 over seeds 1-10 with the issue-15 model, 0.84 on seed 1).
-    Measured: ratio of the mean energies 1.49, bootstrap 90 % interval 1.06-2.05; the IRW
-    bogie's time above 3 kN of lateral force exceeds the solid axles' on every seed."""
+    E_IRW / E_solid ranges 0.76-4.6 over seeds 1-10, 0.83 on seed 1). Measured with the
+    error-controlled default (issue 19): ratio of the mean energies 1.49, bootstrap 90 %
+    interval 1.02-2.10; ratio of the mean times above 3 kN of lateral force 8.7, interval
+    4.1-16, the IRW bogie's above the solid axles' on 9 of 10 seeds (not on seed 2: 0.44 %
+    against 0.96 % of the time, as with rk4 at 1/12 ms; the fixed 0.5 ms ros2 step had it
+    above on every seed)."""
     seeds = range(1, 11)
     energy = {"solid": [], "irw": []}
     flange_time = {"solid": [], "irw": []}
@@ -170,7 +173,9 @@ def test_paper_section_2_tangent_irw_dissipates_more():
     ratios = irw[resample].mean(axis=1) / solid[resample].mean(axis=1)
     assert irw.mean() / solid.mean() > 1.2
     assert np.percentile(ratios, 5) > 1.0
-    assert np.all(np.array(flange_time["irw"]) > np.array(flange_time["solid"]))
+    irw_flange, solid_flange = np.array(flange_time["irw"]), np.array(flange_time["solid"])
+    flange_ratios = irw_flange[resample].mean(axis=1) / solid_flange[resample].mean(axis=1)
+    assert np.percentile(flange_ratios, 5) > 1.0
 
 
 def test_variable_speed_follows_the_wheel_torques():
@@ -208,10 +213,14 @@ def test_a_failed_stretch_is_rechecked_not_reported(monkeypatch):
     blows up since issue 15 changed its dynamics (moving-frame terms, the wheels in the axle's
     roll and yaw inertia, contact damping); so a failure is
     injected here: one chunk reports a derailment after its steps. The re-checked run completes,
-    counts one re-check, and agrees with the run that never failed."""
+    counts one re-check, and agrees with the run that never failed. (The re-check belongs to
+    the fixed-step Rosenbrock path; the error-controlled methods reject and shrink instead.)"""
     import tramdyn.sim.simulation as simulation_module
 
-    overrides = ("vehicle.name=module-a", "track.irregularity.level=none", "duration=1.5")
+    overrides = (
+        "vehicle.name=module-a", "track.irregularity.level=none", "duration=1.5",
+        "solver.method=ros2",
+    )
     clean = simulation("edcs", *overrides).run()
     real_run_chunk = simulation_module.run_chunk
     calls = {"n": 0}
@@ -234,7 +243,8 @@ def test_a_failed_stretch_is_rechecked_not_reported(monkeypatch):
 
 
 def test_the_stale_jacobian_start_state_runs_as_rk4():
-    """The start state that once blew up ros2 (see the data file) runs, and agrees with rk4."""
+    """The start state that once blew up ros2 (see the data file) runs, fixed-step and
+    error-controlled, and agrees with rk4."""
     from pathlib import Path
 
     start = np.loadtxt(Path(__file__).parents[1] / "data" / "stale_w_start.txt")
@@ -243,10 +253,13 @@ def test_the_stale_jacobian_start_state_runs_as_rk4():
         "speed=8.944", "duration=4", "vehicle.load=full", "drive.driver_torque=-863.1",
     )
     runs = {}
-    for method in ("ros2", "rk4"):
+    for method in ("ros2", "ros2-adaptive", "rk4"):
         sim = simulation("edcs", *overrides, f"solver.method={method}")
         runs[method] = sim.run(initial_state=start)
         assert runs[method].attrs["status"] == "ok", method
     assert runs["rk4"].attrs["n_rechecks"] == 0
     for bogie, energy in results.bogie_energy(runs["rk4"]).items():
         assert results.bogie_energy(runs["ros2"])[bogie] == pytest.approx(energy, rel=0.01)
+        assert results.bogie_energy(runs["ros2-adaptive"])[bogie] == pytest.approx(
+            energy, rel=0.01
+        )

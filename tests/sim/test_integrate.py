@@ -9,6 +9,7 @@ from tramdyn.sim.integrate import (
     C_RHS,
     N_COUNTERS,
     allocate_blocks,
+    invert_in_place,
     lu_factor,
     lu_solve,
     rosenbrock_tableau,
@@ -30,6 +31,20 @@ def test_lu_solve_matches_numpy_with_pivoting(n):
     x = rhs.copy()
     lu_solve(lu, n, pivots, x)
     np.testing.assert_allclose(x, np.linalg.solve(matrix, rhs), rtol=1e-10, atol=1e-12)
+
+
+@pytest.mark.parametrize("n", [1, 3, 8, 24])
+def test_gauss_jordan_inverse_matches_numpy_with_pivoting(n):
+    rng = np.random.default_rng(n + 100)
+    matrix = rng.normal(size=(n, n))
+    if n > 1:
+        matrix[0, 0] = 0.0  # forces a row swap
+    work = np.zeros((n + 2, n + 2))  # a block padded like the per-axle storage
+    work[:n, :n] = matrix
+    assert invert_in_place(work, n, np.zeros(n + 2, dtype=np.int64))
+    np.testing.assert_allclose(work[:n, :n], np.linalg.inv(matrix), rtol=1e-9, atol=1e-11)
+    singular = np.array([[1.0, 2.0], [2.0, 4.0]])
+    assert not invert_in_place(singular, 2, np.zeros(2, dtype=np.int64))
 
 
 def test_lu_factor_reports_a_singular_matrix():

@@ -1,0 +1,209 @@
+"""The error-controlled integrators (tramdyn.sim.adaptive): orders of the embedded pairs, the
+W-scale stability that sets the re-factorisation rule, error control, stops, records, EDCS."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from tramdyn.scenarios.build import build_simulation
+from tramdyn.scenarios.schema import load_scenario
+from tramdyn.sim.adaptive import (
+    L_OUTCOME,
+    L_STEP,
+    L_STOP,
+    L_TIME,
+    N_LOG,
+    STOP_POSITION,
+    embedded_tableau,
+    w_scale_stability,
+)
+from tramdyn.sim.results import bogie_energy
+
+# -- the tableaus, in plain numpy -------------------------------------------------------------
+
+
+def _step(f, y, h, w, tableau):
+    """One step of an embedded Rosenbrock-W pair (transformed variables, dense W):
+    (solution, embedded solution)."""
+    a, c, m, e = tableau[:4]
+    gamma = tableau[5]
+    matrix = np.eye(y.size) - gamma * h * w
+    stages = []
+    for i in range(m.size):
+        point = y + sum(a[i, j] * stages[j] for j in range(i))
+        rhs = gamma * h * f(point) + sum(c[i, j] * stages[j] for j in range(i))
+        stages.append(np.linalg.solve(matrix, rhs))
+    solution = y + sum(m[j] * stages[j] for j in range(m.size))
+    return solution, solution - sum(e[j] * stages[j] for j in range(m.size))
+
+
+def _oscillator(y):
+    """A nonlinear, mildly stiff test problem (damped Duffing-like oscillator + a decay)."""
+    return np.array([y[1], -4.0 * y[0] - 0.5 * y[1] - y[0] ** 3, -20.0 * (y[2] - np.sin(y[0]))])
+
+
+def _jacobian(y):
+    return np.array(
+        [[0.0, 1.0, 0.0], [-4.0 - 3.0 * y[0] ** 2, -0.5, 0.0], [20.0 * np.cos(y[0]), 0.0, -20.0]]
+    )
+
+
+@pytest.mark.parametrize(("name", "order", "embedded"), [("ros2", 2, 1), ("ros34pw2", 3, 2)])
+@pytest.mark.parametrize("w_kind", ["exact", "zero", "wrong"])
+def test_embedded_pairs_keep_their_orders_for_any_w(name, order, embedded, w_kind):
+    """Solution and embedded solution are W-methods: their global orders hold with the exact
+    Jacobian, with W = 0 and with a deliberately wrong W."""
+    tableau = embedded_tableau(name)
+    assert tableau[6] == embedded
+    wrong = np.random.default_rng(7).normal(scale=3.0, size=(3, 3))
+    y0 = np.array([1.0, 0.0, 0.2])
+
+    def solve(steps, which):
+        y = y0.copy()
+        h = 1.0 / steps
+        for _ in range(steps):
+            w = {"exact": _jacobian(y), "zero": np.zeros((3, 3)), "wrong": wrong}[w_kind]
+            y = _step(_oscillator, y, h, w, tableau)[which]
+        return y
+
+    for which, expected in ((0, order), (1, embedded)):
+        reference = solve(4096, 0)
+        errors = [np.linalg.norm(solve(n, which) - reference) for n in (32, 64, 128)]
+        observed = np.log2(errors[0] / errors[1]), np.log2(errors[1] / errors[2])
+        assert min(observed) > expected - 0.3, (which, observed)
+        assert max(observed) < expected + 0.7, (which, observed)
+
+
+@pytest.mark.parametrize(("name", "local"), [("ros2", 2), ("ros34pw2", 3)])
+def test_the_error_estimate_is_of_the_embedded_local_order(name, local):
+    """|y - ŷ| of one step falls as h^(q+1), q the embedded order, also with a wrong W."""
+    tableau = embedded_tableau(name)
+    wrong = np.random.default_rng(3).normal(scale=3.0, size=(3, 3))
+    y0 = np.array([1.0, 0.0, 0.2])
+    estimates = []
+    for h in (0.02, 0.01, 0.005):
+        solution, embedded_solution = _step(_oscillator, y0, h, wrong, tableau)
+        estimates.append(np.linalg.norm(solution - embedded_solution))
+    observed = np.log2(estimates[0] / estimates[1]), np.log2(estimates[1] / estimates[2])
+    assert min(observed) > local - 0.3, observed
+    assert max(observed) < local + 0.5, observed
+
+
+def test_steps_longer_than_the_factorised_one_are_unstable_for_ros2():
+    """With W = (h_f / h) J, ROS2 stays stable for every h ≤ h_f (the steps shortened to a
+    stop keep the matrices) and not for h = 1.25 h_f: a longer step re-factorises."""
+    tableau = embedded_tableau("ros2")
+    for scale in (1.0, 1.1, 1.5, 3.0, 10.0, 100.0):
+        assert w_scale_stability(scale, tableau, points=60) <= 1.0 + 1e-9, scale
+    assert w_scale_stability(0.8, tableau, points=60) > 1.2
+
+
+# -- the engine ---------------------------------------------------------------------------------
+
+
+def _scaled(sim, factor):
+    """The simulation with every tolerance of its solver scaled by ``factor``."""
+    s = sim.solver
+    sim.solver = dataclasses.replace(
+        s, rtol=s.rtol * factor, atol_positions=s.atol_positions * factor,
+        atol_velocities=s.atol_velocities * factor, atol_spins=s.atol_spins * factor,
+        atol_drive=s.atol_drive * factor,
+    )
+    return sim
+
+
+CURVE_ENTRY = ("vehicle.name=module-a", "track.irregularity.level=none", "duration=1.0")
+
+
+@pytest.fixture(scope="module")
+def curve_entry_reference():
+    """module-a entering the 100 m curve of `edcs` (flange impact at 0.8 s): rk4 at 0.02 ms."""
+    sim = build_simulation(
+        load_scenario("edcs", [*CURVE_ENTRY, "solver.method=rk4", "solver.time_step=2e-5"])
+    )
+    return sim.run()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", ["ros2-adaptive", "ros34pw2-adaptive"])
+def test_tighter_tolerances_give_proportionally_smaller_errors(method, curve_entry_reference):
+    """Ten times tighter tolerances: about ten times smaller frictional-energy error against
+    the tight rk4 run (measured 9.2 for ros2, 14 for ros34pw2), and more steps."""
+    reference = bogie_energy(curve_entry_reference)["B1"]
+    errors, steps = [], []
+    for factor in (1.0, 0.1):
+        sim = _scaled(build_simulation(load_scenario("edcs", [*CURVE_ENTRY,
+                                                               f"solver.method={method}"])), factor)
+        data = sim.run()
+        assert data.attrs["status"] == "ok"
+        errors.append(abs(bogie_energy(data)["B1"] / reference - 1.0))
+        steps.append(data.attrs["n_accepted"])
+    assert 3.0 < errors[0] / errors[1] < 40.0, errors
+    assert steps[1] > steps[0]
+
+
+def test_steps_land_on_the_curvature_step_and_rejections_are_counted():
+    """Every body's track frame passes the curve's start (no transition: the curvature steps)
+    at the end of a step, and the rejected steps of the log are those of the attrs."""
+    sim = build_simulation(load_scenario("edcs", list(CURVE_ENTRY)))
+    sim.step_log = np.zeros((50000, N_LOG))
+    data = sim.run()
+    log = sim.step_log[: sim._step_log_count[0]]
+    accepted = log[log[:, L_OUTCOME] == 0.0]
+    assert data.attrs["n_accepted"] == len(accepted)
+    assert data.attrs["n_rejected"] == int((log[:, L_OUTCOME] == 1.0).sum())
+    assert data.attrs["n_rejected"] > 0  # the flange impact at curve entry
+    assert data.attrs["min_step_s"] == pytest.approx(accepted[:, L_STEP].min())
+    assert data.attrs["max_step_s"] == pytest.approx(accepted[:, L_STEP].max())
+    curve_start = float(sim.layout.boundaries[1])
+    ends = accepted[:, L_TIME] + accepted[:, L_STEP]
+    landed = accepted[:, L_STOP] == STOP_POSITION + 1
+    for x0 in np.unique(sim.vehicle.body_x0):
+        crossing = (curve_start - x0 - sim.start) / sim.speed
+        assert np.min(np.abs(ends[landed] - crossing)) < 1e-8, x0
+
+
+def test_records_are_at_the_output_instants_and_do_not_steer_the_steps():
+    """Dense output: the samples are at k / output_rate exactly, and doubling the output rate
+    changes neither the steps nor the samples they share."""
+    runs = {}
+    for rate in (200.0, 400.0):
+        sim = build_simulation(load_scenario("edcs", [*CURVE_ENTRY, f"solver.output_rate={rate}"]))
+        runs[rate] = sim.run()
+        time = runs[rate]["time"].values
+        np.testing.assert_allclose(time, np.arange(time.size) / rate, rtol=0, atol=1e-12)
+    coarse, fine = runs[200.0], runs[400.0]
+    assert coarse.attrs["n_accepted"] == fine.attrs["n_accepted"]
+    np.testing.assert_allclose(
+        fine["lateral_force"].values[::2], coarse["lateral_force"].values, rtol=1e-9, atol=1e-6
+    )
+
+
+def test_edcs_switches_on_the_sample_grid_like_the_fixed_step():
+    """module-a, `edcs`: the switch-off is an instant of the 0.5 ms sample grid, the one of the
+    fixed 0.5 ms ros2 step (the switching is not smeared by the longer steps)."""
+    times = {}
+    for method in ("ros2-adaptive", "ros2"):
+        sim = build_simulation(load_scenario("edcs", ["vehicle.name=module-a", "duration=1.6",
+                                                      f"solver.method={method}"]))
+        data = sim.run()
+        times[method] = data["edcs_event_time"].values
+    sample = 0.5e-3
+    assert times["ros2-adaptive"].size == 1
+    off = float(times["ros2-adaptive"][0])
+    assert abs(off / sample - round(off / sample)) < 1e-6
+    assert off == pytest.approx(float(times["ros2"][0]), abs=1.01 * sample)
+
+
+def test_a_run_whose_step_collapses_stops_failed_and_keeps_its_samples():
+    """Tolerances no step can meet: the step falls below solver.min_step, the run stops with
+    status failed and the samples recorded so far."""
+    sim = build_simulation(load_scenario("edcs", [*CURVE_ENTRY, "solver.rtol=1e-10",
+                                                  "solver.atol.velocities=1e-14"]))
+    sim.solver = dataclasses.replace(sim.solver, min_step=1e-6)
+    data = sim.run()
+    assert data.attrs["status"].startswith("failed: diverged (the error-controlled step")
+    assert data.sizes["time"] >= 1
