@@ -76,18 +76,10 @@ def _steady_runs() -> list[RunSpec]:
     return runs
 
 
-#: The tangent runs' integrator. The frictional energy of B1 on irregular tangent track is not
-#: converged at the default ros2 0.5 ms: IRW 0.30 kJ there, 0.21-0.39 kJ with other Jacobian
-#: intervals or steps, against 0.2825 kJ converged (rk4 at 1/12 and 1/24 ms agree within 0.1 %;
-#: rk4 at 1/3 ms still gives 0.300). rk4 at 1/6 ms is within 0.6 % of it, for solid axles
-#: within 0.05 %, at 3.2 s per run (docs/reproduce.md).
-TANGENT_SOLVER = ("solver.method=rk4", "solver.time_step=0.000166666666667")
-
 RUNS: dict[str, RunSpec] = {
     run.name: run
     for run in [
-        *(RunSpec(f"tangent-{m}", "tangent", (f"drive.mode={m}", *TANGENT_SOLVER))
-          for m in MODES),
+        *(RunSpec(f"tangent-{m}", "tangent", (f"drive.mode={m}",)) for m in MODES),
         *(RunSpec(f"curve-{m}", "curve", (f"drive.mode={m}",)) for m in MODES),
         *_steady_runs(),
         RunSpec("entrance", "entrance"),
