@@ -76,9 +76,18 @@ def _summary(data, spec, out) -> None:
     console.print(
         f"wall time {wall:.2f} s ({rate:.1f} simulated s per wall s; compile/load "
         f"{data.attrs['compile_time_s']:.1f} s, set-up {data.attrs['setup_time_s']:.1f} s apart), "
-        f"{data.attrs['n_steps']} steps of {1e3 * data.attrs['time_step_s']:.3f} ms"
+        + _steps_text(data.attrs)
         + (f"; results in {out}" if out else "")
     )
+
+
+def _steps_text(attrs) -> str:
+    step_ms = 1e3 * attrs["time_step_s"]
+    if "adaptive" in str(attrs.get("integrator", "")):
+        return (f"{attrs['n_steps']} steps of {step_ms:.3f} ms on average "
+                f"({1e3 * attrs['min_step_s']:.2g}-{1e3 * attrs['max_step_s']:.2g} ms, "
+                f"{attrs['n_rejected']} rejected)")
+    return f"{attrs['n_steps']} steps of {step_ms:.3f} ms"
 
 
 def bogie_energy_text(data) -> str:

@@ -1,4 +1,6 @@
-"""Time stepping in numba: a linearly implicit Rosenbrock-W method (default) or classical RK4.
+"""Time stepping in numba with a fixed step: a linearly implicit Rosenbrock-W method or
+classical RK4, and the Jacobian blocks and their factorisation that the error-controlled
+methods of :mod:`tramdyn.sim.adaptive` (the default) share.
 
 Why a Rosenbrock-W method. The Jacobian spectrum of the coupled model (``bench/stiffness.py``)
 has its fast part on the axles and their drives only: the creep damping of each axle's lateral,
@@ -34,7 +36,9 @@ stiffly; without it ROS2 lost an order where the speed changes). The rest of the
 by the same formulas (Heun's method for those components).
 
 One ROS2 step costs two right-hand sides and two block solves. RK4 is kept as ``method="rk4"``:
-it is the tight reference of the accuracy checks and the convergence tests.
+it is the tight reference of the accuracy checks and the convergence tests. The fixed-step
+methods here are selectable (``solver.method`` ros2, ros34pw2, rk4); the default steps with an
+error estimate (:mod:`tramdyn.sim.adaptive`).
 
 The loop runs in chunks so that Python can show progress between them; inside a chunk nothing
 allocates.
