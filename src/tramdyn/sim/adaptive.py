@@ -172,7 +172,7 @@ L_WORST = 6  #: index of the state with the largest error ratio
 N_LOG = 7
 
 # stop kinds
-STOP_EXACT = 0  #: record, chunk end, EDCS sample: end exactly there
+STOP_EXACT = 0  #: the end of the run, an EDCS sample: end exactly there
 STOP_POSITION = 1  #: a discontinuity in the vehicle position
 STOP_TIME = 2  #: a discontinuity in time
 

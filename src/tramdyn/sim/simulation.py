@@ -95,10 +95,13 @@ class SolverSpec:
     yq_limit: float = 1.5
     yq_distance: float = 2.0
     #: adaptive: relative tolerance of the body coordinates, body velocities and drive states,
-    #: and absolute tolerances by state group (``tolerance_arrays``). The defaults are the
-    #: loosest of a scan that keep the frictional energy per bogie within 0.2 % and B1's
-    #: single-wheel force peaks within 3 % of rk4 at 1/24 ms on ``edcs`` (tram35, module-a)
-    #: and the IRW tangent energies within 2 % (seeds 1-3); docs/performance.md
+    #: and absolute tolerances by state group (``tolerance_arrays``). Chosen from a scan against
+    #: rk4 at 1/24 ms (issue 19: frictional energy per bogie within 0.2 % and B1's single-wheel
+    #: peaks within 3 % on ``edcs``, tram35 and module-a; IRW tangent energy within 2 % on
+    #: seeds 1-3; docs/performance.md): the body velocities' atol is the one that matters (at
+    #: 3e-4 m/s seed 2's B1 energy is +3.2 %, at 1e-4 +0.14 %, the axles' vertical velocities
+    #: then setting the step); spins and drive states at 1e-3 changed no result by more than
+    #: 0.1 % and saved 8 % of the steps on tram35 ``edcs``
     rtol: float = 3e-3
     atol_positions: float = 3e-6  #: body coordinates and vehicle position [m, rad]
     #: body velocities and vehicle speed [m/s, rad/s]: 1e-4 m/s is a creepage of 1e-5 at
