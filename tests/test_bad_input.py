@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import math
 from pathlib import Path
 
 import pytest
@@ -77,6 +78,40 @@ CASES: list[tuple[str, list[str], str]] = [
      "0", "--yaw", "0", "--wheel-load", "1e4", "--speed", "2", "--poisson", "0.7"], "poisson"),
     ("y outside the table", ["contact-case", "--wheel", "s1002", "--rail", "uic60", "--y",
      "0.2", "--yaw", "0", "--wheel-load", "1e4", "--speed", "2"], "y"),
+    ("route segment of negative length", ["run", "curve", "--set", "track.curve=null", "--set",
+     "track.route=[{{tangent: -20}}]", "--out", "{dir}/route.nc"], "track.route[0].tangent"),
+    ("route curve radius below 10 m", ["run", "curve", "--set", "track.curve=null", "--set",
+     "track.route=[{{tangent: 20}}, {{curve: {{radius: 8, length: 10}}}}]", "--out",
+     "{dir}/route.nc"], "track.route[1].curve.radius"),
+    ("route CSV with s not increasing", ["run", "curve", "--set", "track.curve=null", "--set",
+     "track.route={dir}/s_back.csv", "--out", "{dir}/route.nc"], "strictly increasing"),
+    ("polyline with a kink", ["run", "curve", "--set", "track.curve=null", "--set",
+     "track.polyline={dir}/kink.csv", "--out", "{dir}/route.nc"], "kink"),
+    ("polyline with a duplicated point", ["run", "curve", "--set", "track.curve=null", "--set",
+     "track.polyline={dir}/twice.csv", "--out", "{dir}/route.nc"], "duplicated point"),
+    ("route curve of negative length", ["run", "curve", "--set", "track.curve=null", "--set",
+     "track.route=[{{tangent: 20}}, {{curve: {{radius: 50, length: -5}}}}]", "--out",
+     "{dir}/route.nc"], "track.route[1].curve.length"),
+    ("route CSV with a radius below 10 m", ["run", "curve", "--set", "track.curve=null", "--set",
+     "track.route={dir}/tight.csv", "--out", "{dir}/route.nc"], "radius >= 10 m"),
+    ("polyline sharper than 10 m after smoothing", ["run", "curve", "--set", "track.curve=null",
+     "--set", "track.polyline={dir}/sharp.csv", "--out", "{dir}/route.nc"], "radius >= 10 m"),
+    ("route and curve together", ["run", "curve", "--set", "track.route=[{{tangent: 50}}]"],
+     "track.curve=null"),
+    ("speed limit zero", ["run", "curve", "--set",
+     "drive.speed_profile={{limits: [[0, 8.0], [50, 0]]}}", "--out", "{dir}/route.nc"],
+     "drive.speed_profile.limits[1] speed"),
+    ("speed limit negative", ["run", "curve", "--set",
+     "drive.speed_profile={{limits: [[0, -3.0]]}}", "--out", "{dir}/route.nc"],
+     "drive.speed_profile.limits[0] speed"),
+    ("speed limits with s not increasing", ["run", "curve", "--set",
+     "drive.speed_profile={{limits: [[0, 8.0], [50, 6.0], [40, 8.0]]}}", "--out",
+     "{dir}/route.nc"], "drive.speed_profile.limits[2] s"),
+    ("stops with s not increasing", ["run", "curve", "--set",
+     "drive.speed_profile={{limits: [[0, 8.0]], stops: [[50, 10], [30, 10]]}}", "--out",
+     "{dir}/route.nc"], "drive.speed_profile.stops[1] s"),
+    ("speed profile with a torque program", ["run", "edcs-braking", "--set",
+     "drive.speed_profile={{limits: [[0, 8.0]]}}"], "drive.speed_profile"),
     ("unknown ERRI level", ["irregularity", "--level", "extreme", "--length", "100"], "level"),
     ("negative irregularity length", ["irregularity", "--level", "high", "--length", "-5"],
      "length"),
@@ -98,6 +133,18 @@ def make_files(folder: Path) -> None:
         "# units: m\n" + "".join(f"{y},{-0.05 * y}\n" for y in range(-60, 60, 2))
     )
     (folder / "existing.nc").write_bytes(b"previous results")
+    (folder / "s_back.csv").write_text("s [m],curvature [1/m],cant [m]\n0,0,0\n50,0.01,0\n"
+                                       "40,0.01,0\n")
+    (folder / "kink.csv").write_text("x,y\n" + "".join(f"{x},0\n" for x in range(20)) +
+                                     "".join(f"19,{y}\n" for y in range(1, 20)))
+    (folder / "tight.csv").write_text("s,curvature,cant\n0,0,0\n10,0.2,0\n30,0.2,0\n40,0,0\n")
+    # a tangent, then points every 0.4 m on a 4 m radius: 5.7 deg between chords (no kink),
+    # still 8.8 m of radius after the 10 m smoothing
+    arc = [(19 + 4 * math.sin(0.1 * k), 4 * (1 - math.cos(0.1 * k))) for k in range(1, 30)]
+    (folder / "sharp.csv").write_text("x,y\n" + "".join(f"{x},0\n" for x in range(20)) +
+                                      "".join(f"{x:.4f},{y:.4f}\n" for x, y in arc))
+    (folder / "twice.csv").write_text("x,y\n" + "".join(f"{x},0\n" for x in range(10)) +
+                                      "".join(f"{x},0\n" for x in range(9, 30)))
 
 
 def run_case(args: list[str], folder: Path) -> tuple[int, str]:
@@ -139,6 +186,7 @@ def table(folder: Path) -> str:
         _, err = run_case(args, folder)
         message = err.strip().replace(str(folder), "DIR").replace("|", "\\|")
         command = " ".join(args).replace("{dir}", "DIR").replace("{out}", "DIR/existing.nc")
+        command = command.replace("{{", "{").replace("}}", "}")
         rows.append(f"| {what} | `tramdyn {command}` | `{message}` |")
     return "\n".join(rows)
 

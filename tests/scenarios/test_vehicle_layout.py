@@ -1,7 +1,7 @@
 """Scenario key ``vehicle.layout``: modules A/B replacing those of the chosen parameter set.
 
 Counts of carbodies, bogies, axles and wheels follow the layout; masses and the mean axle load
-follow the parameter set's carbody A/B data (checked against a sum written out here, and the
+follow the parameter set's carbody A/B/end data (checked against a sum written out here, and the
 full tram against the paper's 57 kN); bad layouts give one InputError naming ``vehicle.layout``;
 without the key nothing changes.
 """
@@ -33,18 +33,20 @@ def scenario_vehicle(layout, name="tram35", load="full"):
 
 
 def hand_mass(layout: str, load: str = "full") -> float:
-    """[kg] the vehicle's mass summed by hand from tram35's parameter values."""
+    """[kg] the vehicle's mass summed by hand from tram35's parameter values: the first and
+    the last module are tram35's end modules (carbody_end), the others A or B."""
     values = load_vehicle("tram35").values()
     carbody = {
         kind: values[f"bodies.carbody_{kind.lower()}.mass"]
         + values[f"loads.{load}.payload_{kind.lower()}"]
-        for kind in "AB"
+        for kind in ("A", "B", "end")
     }
     running_gear = (
         values["bodies.bogie.mass"] + 2 * values["bodies.axle.mass"]
         + 4 * values["bodies.wheel.mass"]
     )
-    return sum(carbody[m] for m in layout) + layout.count("A") * running_gear
+    kinds = ["end" if k in (0, len(layout) - 1) else m for k, m in enumerate(layout)]
+    return sum(carbody[m] for m in kinds) + layout.count("A") * running_gear
 
 
 @pytest.mark.parametrize("layout", LAYOUTS)
@@ -98,7 +100,8 @@ def test_default_is_the_parameter_sets_own_layout():
 
 def test_tram35_layout_a_against_module_a():
     # module-a is tram35's module A with the carbody share one bogie carries in tram35 (57 kN
-    # axles); tram35 with layout A keeps the bare A carbody: same running gear, lighter carbody
+    # axles); tram35 with layout A keeps its bare end carbody: same running gear, lighter
+    # carbody
     alone = scenario_vehicle("A")
     module_a = scenario_vehicle(None, "module-a")
     assert alone.body_names == module_a.body_names
@@ -164,3 +167,26 @@ def test_layout_reaches_the_simulation_and_stands(layout):
                                                        rel=1e-3)
     nb = simulation.vehicle.n_bodies
     assert np.abs(dstate[6 * nb : 12 * nb]).max() < 2e-2
+
+
+def test_vehicle_overrides_reach_the_model():
+    """``vehicle.overrides`` replaces values of the parameter set (a quantity and a profile
+    name), nested --set keys included, and names the key it refuses."""
+    from tramdyn.scenarios.build import vehicle_tree
+    from tramdyn.scenarios.schema import load_scenario
+
+    scenario = load_scenario(
+        "curve",
+        ["vehicle.overrides.suspension.primary.kx=1.5e6",
+         "vehicle.overrides={contact.gauge: 1.445, suspension.primary.kx: 1.5e6}"],
+    )
+    tree = vehicle_tree("tram35", None, scenario.vehicle.overrides)
+    assert tree["suspension"]["primary"]["kx"]["value"] == 1.5e6
+    assert "overridden" in tree["suspension"]["primary"]["kx"]["source"]
+    assert tree["contact"]["gauge"]["value"] == 1.445
+    tree = vehicle_tree("tram35", None, {"profiles": {"wheel": "s1002"}})
+    assert tree["profiles"]["wheel"] == "s1002"
+    with pytest.raises(InputError, match=r"vehicle\.overrides\.suspension\.primary\.kxx"):
+        vehicle_tree("tram35", None, {"suspension.primary.kxx": 1.0})
+    with pytest.raises(InputError, match=r"vehicle\.overrides\.bodies\.bogie\.mass"):
+        vehicle_tree("tram35", None, {"bodies.bogie.mass": -1.0})

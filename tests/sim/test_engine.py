@@ -146,36 +146,48 @@ def test_paper_section_2_curve_longitudinal_forces():
     assert peaks["irw"] < 0.1 * peaks["solid"]
 
 
-@pytest.mark.slow
-def test_paper_section_2_tangent_irw_dissipates_more():
-    """Tangent, 40 km/h, ERRI high: the IRW bogie dissipates more and meets the flanges more,
-    judged on an ensemble of 10 irregularity seeds (one seed decides nothing: B1's
-    E_IRW / E_solid ranges 0.76-4.6 over seeds 1-10, 0.83 on seed 1). Measured with the
-    error-controlled default (issue 19): ratio of the mean energies 1.49, bootstrap 90 %
-    interval 1.02-2.10; ratio of the mean times above 3 kN of lateral force 8.7, interval
-    4.1-16, the IRW bogie's above the solid axles' on 9 of 10 seeds (not on seed 2: 0.44 %
-    against 0.96 % of the time, as with rk4 at 1/12 ms; the fixed 0.5 ms ros2 step had it
-    above on every seed)."""
-    seeds = range(1, 11)
+@pytest.fixture(scope="module")
+def tangent_ensemble():
+    """B1's frictional energy and share of time with a wheel above 3 kN of lateral force, solid
+    and IRW, on the tangent preset (40 km/h, ERRI high) for irregularity seeds 1-10, at the
+    default (error-controlled) integrator, as the reproduction runs them."""
+    from tramdyn.analysis.ensemble import DEFAULT_SEEDS
+
+    seeds = range(1, DEFAULT_SEEDS + 1)
     energy = {"solid": [], "irw": []}
     flange_time = {"solid": [], "irw": []}
     for seed in seeds:
         for mode in ("solid", "irw"):
-            data = simulation("tangent", f"drive.mode={mode}", f"track.irregularity.seed={seed}")
-            data = data.run()
+            data = simulation(
+                "tangent", f"drive.mode={mode}", f"track.irregularity.seed={seed}"
+            ).run()
             assert data.attrs["status"] == "ok"
             energy[mode].append(bogie_energy(data))
             wheels = [w for w in data["wheel"].values if str(w).startswith("B1")]
             lateral = np.abs(data["lateral_force"].sel(wheel=wheels).values)
             flange_time[mode].append(float((lateral > 3000.0).mean()))
-    irw, solid = np.array(energy["irw"]), np.array(energy["solid"])
-    resample = np.random.default_rng(0).integers(0, len(seeds), (2000, len(seeds)))
-    ratios = irw[resample].mean(axis=1) / solid[resample].mean(axis=1)
-    assert irw.mean() / solid.mean() > 1.2
-    assert np.percentile(ratios, 5) > 1.0
-    irw_flange, solid_flange = np.array(flange_time["irw"]), np.array(flange_time["solid"])
-    flange_ratios = irw_flange[resample].mean(axis=1) / solid_flange[resample].mean(axis=1)
-    assert np.percentile(flange_ratios, 5) > 1.0
+    return energy, flange_time, list(seeds)
+
+
+@pytest.mark.slow
+def test_paper_section_2_tangent_irw_dissipates_more(tangent_ensemble):
+    """Tangent, 40 km/h, ERRI high: the IRW bogie dissipates more and meets the flanges more,
+    judged on an ensemble of 10 irregularity seeds with the reproduction's statistics
+    (:mod:`tramdyn.analysis.ensemble`; one seed decides nothing: B1's E_IRW / E_solid is
+    0.33-4.6 over seeds 1-10, 0.42 on seed 1). Measured on the issue-16 data (UNI 3332 wheel,
+    Milan gauge, end modules, ky 6 MN/m): ratio of the mean energies 1.99, bootstrap 90 %
+    interval 1.11-2.86 (issue-15 data: 1.49, 1.02-2.08); share of time with a B1 wheel above
+    3 kN of lateral force, IRW / solid, ratio of the means 3.6 (1.5-6.0), the IRW share the
+    larger on 6 seeds of 10: the IRW bogie reaches the flanges in long bouts on some tracks and
+    hardly at all on others, the solid axles a little on every track."""
+    from tramdyn.analysis.ensemble import ensemble_ratio
+
+    energy, flange_time, seeds = tangent_ensemble
+    ratio = ensemble_ratio(energy["irw"], energy["solid"], seeds)
+    assert ratio.value > 1.2
+    assert ratio.ci90[0] > 1.0
+    flange = ensemble_ratio(flange_time["irw"], flange_time["solid"], seeds)
+    assert flange.ci90[0] > 1.0
 
 
 def test_variable_speed_follows_the_wheel_torques():
@@ -242,19 +254,34 @@ def test_a_failed_stretch_is_rechecked_not_reported(monkeypatch):
         assert results.bogie_energy(rechecked)[bogie] == pytest.approx(energy, rel=1e-3)
 
 
-def test_the_stale_jacobian_start_state_runs_as_rk4():
+def test_the_stale_jacobian_start_state_runs_as_rk4(tmp_path):
     """The start state that once blew up ros2 (see the data file) runs, fixed-step and
-    error-controlled, and agrees with rk4."""
+    error-controlled, and agrees with rk4.
+
+    The state was recorded on the tram wheel of that time (tread 1:40, root R14); on today's
+    wheel (1:20, R10) it is not a state of the vehicle any more (the wheels start up to 0.1 mm
+    into or above their rails), so the run is made on that wheel, given as a profile file."""
+    import dataclasses
     from pathlib import Path
 
+    from tramdyn.profiles import tram_wheel, write_csv_profile
+    from tramdyn.scenarios.build import vehicle_tree
+    from tramdyn.vehicle.model import build_vehicle
+
     start = np.loadtxt(Path(__file__).parents[1] / "data" / "stale_w_start.txt")
+    wheel_file = tmp_path / "tram_wheel_1_40_r14.csv"
+    write_csv_profile(tram_wheel(conicity=1 / 40, flange_root_radius=0.014), wheel_file)
     overrides = (
         "drive.mode=irw", "track.irregularity.level=none", "track.curve.radius=100",
         "speed=8.944", "duration=4", "vehicle.load=full", "drive.driver_torque=-863.1",
     )
     runs = {}
     for method in ("ros2", "ros2-adaptive", "rk4"):
-        sim = simulation("edcs", *overrides, f"solver.method={method}")
+        base = simulation("edcs", *overrides, f"solver.method={method}")
+        tree = vehicle_tree("tram35")
+        tree["profiles"]["wheel"] = str(wheel_file)
+        sim = dataclasses.replace(base, vehicle=build_vehicle(tree, "full", "irw"),
+                                  geometry=None)
         runs[method] = sim.run(initial_state=start)
         assert runs[method].attrs["status"] == "ok", method
     assert runs["rk4"].attrs["n_rechecks"] == 0

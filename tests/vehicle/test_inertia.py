@@ -46,7 +46,7 @@ def test_assembled_axle_inertia_includes_the_wheels(name, axles):
     axle_rows = vehicle.body_inertia[vehicle.body_kind == BODY_AXLE]
     np.testing.assert_allclose(axle_rows[:, 0], roll, rtol=1e-12)
     np.testing.assert_allclose(axle_rows[:, 2], yaw, rtol=1e-12)
-    # the wheels' share is more than the axle body's own (about 2 x 280 kg x 0.745^2 m^2)
+    # the wheels' share is more than the axle body's own (about 2 x 280 kg x 0.750^2 m^2)
     assert roll > 2.0 * _leaf(tree["bodies"], "axle", "roll_inertia")
 
 
@@ -87,5 +87,8 @@ def test_axle_roll_and_yaw_accelerations_under_a_known_moment(mode):
     roll_acc = loaded[6 * nb + 6 * axle + 3] - plain[6 * nb + 6 * axle + 3]
     yaw_acc = loaded[6 * nb + 6 * axle + 5] - plain[6 * nb + 6 * axle + 5]
     roll_inertia, yaw_inertia = hand_axle_inertia(vehicle_tree("module-a"))
-    assert roll_acc == pytest.approx(-k_roll * roll / roll_inertia, rel=1e-9)
-    assert yaw_acc == pytest.approx(-k_yaw * yaw / yaw_inertia, rel=1e-9)
+    # rel 1e-7: on the issue-16 data (the 1:20 tread) the perturbed state's own roll
+    # acceleration is -123 rad/s², and the difference deviates from the closed form by 6.6e-9
+    # (it was below 1e-9 on the 1:40 tread); the defect this guards against was a factor 2.3
+    assert roll_acc == pytest.approx(-k_roll * roll / roll_inertia, rel=1e-7)
+    assert yaw_acc == pytest.approx(-k_yaw * yaw / yaw_inertia, rel=1e-7)

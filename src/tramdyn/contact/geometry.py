@@ -17,12 +17,12 @@ point at lateral position ``u`` and tilted by ``tilt`` (counter-clockwise in the
    (closest-point projection, so steep flanks and the vertical guard of a grooved rail are
    measured correctly): the gap function along the wheel profile;
 3. the patches: the separate valleys (local minima) of that gap, wherever they lie on the
-   wheel. Two valleys are separate when the gap between them rises at least ``PATCH_RIDGE``
-   (20 µm) above the higher floor, else they are one (conformal) region kept at its deepest
-   floor; a valley whose ridge is below ``PATCH_RIDGE_FULL`` (80 µm) has its clearance raised
-   (up to ``FADE_CLEARANCE``), so it lets go of its load continuously before it merges, as
-   its region is flooded by the working approach. Up to ``N_SLOTS`` = 4 per wheel,
-   the lowest; each keeps its slot from table node to node (matched to the neighbouring
+   wheel. Whether two valleys are separate patches is decided at run time from the actual
+   approach (``normal.capped_penetration``): each valley stores its ridge rise towards its
+   neighbour (``Q_RIDGE_RISE``) and the share of a joined region it leaves to it
+   (``Q_RIDGE_SHARE``); only valleys whose ridge rises less than ``MERGE_RIDGE`` (10 µm)
+   above the higher floor are merged here, into their deeper neighbour. Up to ``N_SLOTS`` = 4
+   per wheel; each keeps its slot from table node to node (matched to the neighbouring
    node's patch whose region centre lies nearest on the wheel), so the tables blend
    a patch only with itself, and a patch that appears or vanishes does so through its
    clearance growing to ``FAR_CLEARANCE``. The rigid single-point contact *jumps* between
@@ -78,8 +78,10 @@ from tramdyn.profiles.zones import default_tread_start_y
 N_SLOTS = 4
 #: Version of the tables' contents (slots, quantities, dimensions: 3 = valley slots and the
 #: yaw dimension with the contact lead; 4 = smooth level factor of the fade, slots also from
-#: the tilt neighbour at every yaw node); part of the disk cache's key.
-TABLE_FORMAT = 4
+#: the tilt neighbour at every yaw node; 5 = no build-time fade: raw clearances, the ridge rise
+#: per slot for the run-time merge, build-time merge below MERGE_RIDGE); part of the disk
+#: cache's key.
+TABLE_FORMAT = 5
 
 # Parts of a wheel profile: they only *name* where on the wheel a patch lies (reports, the
 # flange-contact onset); patches themselves are the valleys of the gap wherever they are.
@@ -100,7 +102,19 @@ Q_RAIL_CURVATURE_Y = 7  #: rail profile curvature [1/m], convex +
 #: contact lead: position of the contact point ahead of the axle's vertical plane, along the
 #: wheel's rolling direction (r sin(theta) of the yawed wheel, see ``yawed_envelope``) [m]
 Q_LEAD = 8
-N_QUANTITIES = 9
+#: rise of the gap from this valley's floor to its ridge towards the nearest deeper valley (its
+#: parent; for the deepest valley: towards its most level child, the valley whose parent it
+#: is): beyond a penetration of this rise the approach floods the ridge and the two regions
+#: are one (see MERGE_RIDGE, ``normal.capped_penetration``); FAR_CLEARANCE for a valley alone
+#: (no ridge to flood), 0 for an empty slot. Interpolated like the other quantities, so the
+#: run-time merge is continuous in (u, tilt, yaw) [m]
+Q_RIDGE_RISE = 9
+#: share of the interpenetration above that ridge that this valley leaves to the other one once
+#: the ridge is flooded: 1 for a valley LEVEL_BAND or more above its parent (its patch keeps
+#: only its peak above the saddle), 1/2 for two level floors, the complement for the deepest
+#: valley towards its most level child (see ``_gap_valleys``); 1 for an empty slot [-]
+Q_RIDGE_SHARE = 10
+N_QUANTITIES = 11
 QUANTITY_NAMES = (
     "clearance",
     "contact_angle",
@@ -111,6 +125,8 @@ QUANTITY_NAMES = (
     "wheel_curvature_y",
     "rail_curvature_y",
     "lead",
+    "ridge_rise",
+    "ridge_share",
 )
 
 #: largest |sin(theta)| of the envelope angle of a yawed wheel: wheel points steeper than
@@ -133,27 +149,48 @@ CANDIDATE_GAP = 0.003
 SEARCH_WINDOW = 0.004
 #: stride of the coarse pass of the closest-point search [samples]
 COARSE = 6
-#: Two valleys of the normal gap are separate patches when their interpenetration regions
-#: stay apart, i.e. when the gap between them rises above the approach (multi-Hertz patch
-#: search, Pascal & Sauvage, Piotrowski & Kik; CONTACT separates the interpenetration
-#: regions). Working approaches are 40-100 µm (a 10 kN tread patch: ~60 µm), so: below a rise
-#: of PATCH_RIDGE = 20 µm above the higher floor the shallower valley is flooded at any
-#: working approach and belongs to the deeper one's (conformal) region, carried by its
-#: deepest floor; from PATCH_RIDGE_FULL = 80 µm it is a patch in full; between, its clearance
-#: is raised by FADE_CLEARANCE x (PATCH_RIDGE_FULL - rise) / (PATCH_RIDGE_FULL - PATCH_RIDGE),
-#: 0.4 mm (more than any approach) at the merge, so it lets go of its load continuously. The
-#: 60 µm band also spans what the gap of a valley 12 mm from its neighbour changes between
-#: two tilt nodes of the table (4 mrad x 12 mm = 48 µm), so the tables resolve the fade.
-#: Numerical constants of the table build like CANDIDATE_GAP, not model parameters [m]
-PATCH_RIDGE = 2e-5
-PATCH_RIDGE_FULL = 8e-5
-FADE_CLEARANCE = 4e-4
+#: Two valleys of the normal gap are separate patches while their interpenetration regions stay
+#: apart, i.e. while the gap between them (their ridge) stands above the approach (multi-Hertz
+#: patch search, Pascal & Sauvage, Piotrowski & Kik; CONTACT separates the interpenetration
+#: regions). That is decided at run time from the actual approach (``normal.capped_penetration``):
+#: each valley stores its rise p to the ridge towards the nearest deeper valley
+#: (``Q_RIDGE_RISE``); once the approach floods that ridge, the part of its interpenetration
+#: below the ridge belongs to the deeper valley's region, so its own patch keeps a penetration
+#: of p (the merge-tree decomposition of the interpenetration: the deeper floor takes the whole
+#: depth, the shallower its peak above the saddle). A valley whose rise shrinks to zero
+#: therefore lets go of its load continuously, whatever the approach.
+#: At build time only the valleys whose ridge rises less than MERGE_RIDGE above the higher
+#: floor are merged into their deeper neighbour (lowest rise first): such a ridge is below the
+#: approach at every wheel load the model meets (the most conformal patch, A-2.2's gauge
+#: corner, has 26 µm at 10 kN, so >= 10 µm above 2.4 kN as the approach grows as N^(2/3): a
+#: tenth of the lightest static wheel load of the vehicle sets, tram35 empty, 41.6 t on 16
+#: wheels = 25.5 kN), and flat conformal regions (the S1002 tread on UIC60 1:40, its root and
+#: flank) are full of such shallow floors, level within micrometres and up to 16 mm apart,
+#: whose labels the slot matching cannot keep from node to node, so they would take slots
+#: from the patches that carry the load. So that the merge is continuous, a valley keeps less
+#: of its own as its ridge sinks from 2 MERGE_RIDGE to MERGE_RIDGE (``_merge_weight``): its
+#: stored rise goes to zero and it leaves all above it to its parent, so a valley about to be
+#: merged carries nothing. A valley whose ridge rises 10-20 µm is partly faded that way [m]
+MERGE_RIDGE = 1e-5
+#: depth difference over which two valleys whose ridge is flooded go from sharing the
+#: interpenetration above the ridge half and half (floors level) to the deeper one taking it
+#: all (smoothstep): the depths of two valleys 12 mm apart change by up to 48 µm between two
+#: tilt nodes of the table (4 mrad x 12 mm), so the nodes resolve the change of the shares [m]
+LEVEL_BAND = 6e-5
+#: depth of the region whose gap-weighted centre matches a valley to its slot (see
+#: ``_region_centre``): the former 20 µm merge level, kept for the labelling [m]
+REGION_DEPTH = 2e-5
 #: A valley keeps the slot of the reference node's valley nearest on the wheel if that lies
 #: within this distance: a contact point moves by less than 1 mm on the wheel per 0.1 mm grid
 #: step on a curved profile, but the floor of a flat (conformal) region can jump across it:
 #: 6 mm on the S1002 flange root, up to 15 mm on its tread on UIC60 1:40 between tilt nodes;
 #: the region centre used for matching moves less, and the closest pairs match first [m]
 SLOT_MATCH = 0.02
+#: stored ridge rise below which a valley counts as weak for the slot matching: its patch takes
+#: at most this penetration, i.e. carries at most ~0.1 kN (a stiff tread patch, C_H = 1e11
+#: N/m^1.5); a valley that carries load never takes the slot of a weak one at a reference node,
+#: which would leave its own slot empty there [m]
+WEAK_RISE = 1e-6
 #: valleys held while searching, before merging (more only on a very wavy measured profile)
 MAX_VALLEYS = 32
 
@@ -269,7 +306,7 @@ def wheel_on_rail(
     slots the valleys found here keep (all clearances FAR_CLEARANCE: no such node).
     ``out`` (N_SLOTS x N_QUANTITIES) receives the candidates (see the Q_* indices),
     ``centre_out`` (N_SLOTS) the wheel y of the centre of each patch's region (gap within
-    PATCH_RIDGE of its floor, gap-weighted, as CONTACT's weighted patch centre): it moves
+    REGION_DEPTH of its floor, gap-weighted, as CONTACT's weighted patch centre): it moves
     continuously where the floor of a flat region jumps, so slots are matched by it.
     """
     c = np.cos(tilt)
@@ -375,17 +412,24 @@ def wheel_on_rail(
         rail_t[j] = t_best
     # 3. patches: the separate valleys (local minima) of the normal gap along the wheel
     valley_index = np.empty(N_SLOTS, dtype=np.int64)
-    valley_clearance = np.empty(N_SLOTS)
-    n_valleys = _gap_valleys(distance, valley_index, valley_clearance)
+    valley_rise = np.empty(N_SLOTS)
+    valley_share = np.empty(N_SLOTS)
+    valley_link = np.empty(N_SLOTS, dtype=np.int64)
+    valley_region = np.empty(N_SLOTS)
+    n_valleys = _gap_valleys(
+        distance, valley_index, valley_rise, valley_share, valley_link, valley_region
+    )
     # 4. each valley's quantities, then its slot: the slot that held the nearest valley at the
     # reference node, so that a patch keeps its slot across the table, else a free one
     found = np.empty((N_SLOTS, N_QUANTITIES))
     found_centre = np.empty(N_SLOTS)
     for v in range(n_valleys):
-        found_centre[v] = _region_centre(distance, valley_index[v], wheel_y)
+        found_centre[v] = _region_centre(distance, valley_index[v], valley_region[v], wheel_y)
         _valley_quantities(
             valley_index[v],
-            valley_clearance[v],
+            valley_rise[v],
+            valley_share[v],
+            valley_link[v],
             distance,
             rail_index,
             rail_t,
@@ -429,12 +473,17 @@ def wheel_on_rail(
 
 
 @numba.njit(cache=True)
-def _gap_valleys(distance, valley_index, valley_clearance):
+def _gap_valleys(distance, valley_index, valley_rise, valley_share, valley_link, valley_region):
     """Separate valleys of the normal gap ``distance`` (inf: not a candidate) along the wheel.
 
-    Fills ``valley_index`` (the sample at each valley's floor, increasing) and
-    ``valley_clearance`` (its clearance, raised as its ridge sinks below PATCH_RIDGE_FULL)
-    and returns their number: at most N_SLOTS, the lowest clearances.
+    Fills ``valley_index`` (the sample at each valley's floor, increasing), ``valley_rise``
+    (the climb of the gap from its floor to the ridge towards the nearest deeper valley, its
+    parent; for the deepest valley the climb to the ridge of its most level child, inf if it
+    has none; see MERGE_RIDGE), ``valley_share`` (the share of the interpenetration above that
+    ridge it leaves to the other valley, see Q_RIDGE_SHARE), ``valley_link`` (1 where the rise
+    is towards a parent) and ``valley_region`` (the gap up to which its region reaches for the
+    slot matching: REGION_DEPTH above the floor, but not over its ridges) and returns their
+    number: at most N_SLOTS.
     """
     n = distance.size
     floor = np.empty(MAX_VALLEYS, dtype=np.int64)
@@ -467,8 +516,9 @@ def _gap_valleys(distance, valley_index, valley_clearance):
         depth[count] = d
         count += 1
         highest = d
-    # merge each valley whose ridge to a neighbour rises less than PATCH_RIDGE above its floor
-    # into that neighbour (the lower pair first): it is part of the other's contact region
+    # merge each valley whose ridge to a neighbour rises less than MERGE_RIDGE above its floor
+    # into that neighbour (the lower pair first): it is part of the other's contact region at
+    # any working approach
     while count > 1:
         lowest = np.inf
         k_low = -1
@@ -477,7 +527,7 @@ def _gap_valleys(distance, valley_index, valley_clearance):
             if rise < lowest:
                 lowest = rise
                 k_low = k
-        if lowest >= PATCH_RIDGE:
+        if lowest >= MERGE_RIDGE:
             break
         drop = k_low if depth[k_low] > depth[k_low + 1] else k_low + 1
         # the ridge across the dropped valley is the higher of its two ridges
@@ -489,19 +539,22 @@ def _gap_valleys(distance, valley_index, valley_clearance):
         for k in range(drop, count - 2):
             ridge[k] = ridge[k + 1]
         count -= 1
-    # prominence: the climb from each floor to a deeper valley (inf for the deepest); below
-    # PATCH_RIDGE_FULL the clearance grows, so a valley about to merge has already let go of
-    # its load: no jump of force in (u, tilt)
-    effective = np.empty(MAX_VALLEYS)
+    # rise (prominence): the climb from each floor to the ridge towards the nearest deeper
+    # valley on either side, the lower of the two (inf for the deepest): once the approach
+    # floods that ridge the two regions are one (merge tree of the interpenetration). That
+    # deeper valley is the parent, ``below`` how much deeper it is.
+    rise_of = np.empty(MAX_VALLEYS)
+    parent_of = np.empty(MAX_VALLEYS, dtype=np.int64)
+    below_of = np.empty(MAX_VALLEYS)
     for v in range(count):
         prominence = np.inf
-        below = 0.0  # how much deeper that deeper valley is
+        parent = -1
         climb = -np.inf
         for k in range(v - 1, -1, -1):
             climb = max(climb, ridge[k])
             if depth[k] <= depth[v]:
                 prominence = climb - depth[v]
-                below = depth[v] - depth[k]
+                parent = k
                 break
         climb = -np.inf
         for k in range(v + 1, count):
@@ -509,42 +562,102 @@ def _gap_valleys(distance, valley_index, valley_clearance):
             if depth[k] <= depth[v]:
                 if climb - depth[v] < prominence:
                     prominence = climb - depth[v]
-                    below = depth[v] - depth[k]
+                    parent = k
                 break
-        # floors level within the fade band keep both in full, so that the load does not
-        # jump from one to the other when their depths cross: the raise grows from zero with
-        # zero slope in the depth difference (smoothstep over the band). A linear ramp raised
-        # a valley b µm above its neighbour by up to b x FADE_CLEARANCE / band = 6.7 b, so a
-        # few µm of geometry (the yaw's r psi^2 tan(gamma) sin(gamma) / 2) decided the whole
-        # load split; two regions whose ridge is above the approach are both loaded (CONTACT
-        # separates them), e.g. A-2.2 at 5 mm: tread and gauge corner 5.5 µm apart, ridge
-        # 44 µm, approach 20 µm (a conformal patch; 60 µm is the centred tread's)
-        band = PATCH_RIDGE_FULL - PATCH_RIDGE
-        x = min(below / band, 1.0)
-        level = x * x * (3.0 - 2.0 * x)
-        fade = min(max((PATCH_RIDGE_FULL - prominence) / band, 0.0), 1.0)
-        effective[v] = depth[v] + level * fade * FADE_CLEARANCE
-    # at most N_SLOTS valleys: the ones with the highest clearance go
+        rise_of[v] = prominence
+        parent_of[v] = parent
+        below_of[v] = depth[v] - depth[parent] if parent >= 0 else np.inf
+    # share of the interpenetration above that ridge which a valley leaves to the other one:
+    # all of it for a valley well above its parent (the parent's floor carries the joined
+    # region), half of it for two floors level (so nothing jumps when their depths cross),
+    # smoothstep over LEVEL_BAND in between, and all of it again as the ridge sinks to the
+    # build-time merge (so the merge is continuous; the price: where two floors whose ridge
+    # rises less than 2 MERGE_RIDGE cross in depth, the shares jump); the parent-less
+    # (deepest) valley leaves its most level child the complement, over the same ridge (rise
+    # measured from its own floor), so
+    # the shares of a pair always add up to one: nothing counted twice, nothing lost
+    share_of = np.zeros(MAX_VALLEYS)
+    link_of = np.zeros(MAX_VALLEYS, dtype=np.int64)  # 1: the rise is towards the parent
+    for v in range(count):
+        if parent_of[v] >= 0:
+            # a valley about to be merged (rise towards MERGE_RIDGE) leaves everything to its
+            # parent, level or not, so that the merge is continuous (see _merge_weight)
+            x = max(min(below_of[v] / LEVEL_BAND, 1.0), 1.0 - _merge_weight(rise_of[v]))
+            share_of[v] = 0.5 * (1.0 + x * x * (3.0 - 2.0 * x))
+            link_of[v] = 1
+    for v in range(count):
+        if parent_of[v] >= 0:
+            continue
+        child = -1
+        for c in range(count):
+            if parent_of[c] == v and (child < 0 or below_of[c] < below_of[child]):
+                child = c
+        if child >= 0:
+            rise_of[v] = rise_of[child] + below_of[child]
+            share_of[v] = 1.0 - share_of[child]
+    region_of = np.empty(MAX_VALLEYS)
+    for v in range(count):
+        region_of[v] = depth[v] + REGION_DEPTH
+        if v > 0:
+            region_of[v] = min(region_of[v], ridge[v - 1])
+        if v < count - 1:
+            region_of[v] = min(region_of[v], ridge[v])
+    # at most N_SLOTS valleys: the ones that can carry least go, i.e. the smallest of the
+    # penetration their patch can reach (its rise, for a valley that leaves all above its
+    # ridge to its parent) and the approach left before they come within reach (a valley
+    # farther than LOOKUP_FAR_CLEARANCE from the rail carries nothing)
     while count > N_SLOTS:
         worst = 0
-        for v in range(1, count):
-            if effective[v] > effective[worst]:
+        worst_score = np.inf
+        for v in range(count):
+            reach = rise_of[v] if share_of[v] >= 1.0 else np.inf
+            score = min(reach, LOOKUP_FAR_CLEARANCE - depth[v])
+            if score < worst_score:
+                worst_score = score
                 worst = v
         for k in range(worst, count - 1):
             floor[k] = floor[k + 1]
-            effective[k] = effective[k + 1]
+            depth[k] = depth[k + 1]
+            rise_of[k] = rise_of[k + 1]
+            share_of[k] = share_of[k + 1]
+            link_of[k] = link_of[k + 1]
+            region_of[k] = region_of[k + 1]
         count -= 1
     for v in range(count):
         valley_index[v] = floor[v]
-        valley_clearance[v] = effective[v]
+        valley_rise[v] = rise_of[v]
+        valley_share[v] = share_of[v]
+        valley_link[v] = link_of[v]
+        valley_region[v] = region_of[v]
     return count
 
 
 @kernel
-def _region_centre(distance, j_floor, wheel_y):
-    """Wheel y of the gap-weighted centre of the region within PATCH_RIDGE of a floor."""
+def _merge_weight(rise):
+    """0 for a sampled ridge rise at MERGE_RIDGE (where the build merges the valley into its
+    parent), 1 from 2 MERGE_RIDGE on (smoothstep): how much of its own a valley keeps."""
+    x = min(max((rise - MERGE_RIDGE) / MERGE_RIDGE, 0.0), 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
+@kernel
+def _stored_rise(rise, refined_rise, towards_parent):
+    """Q_RIDGE_RISE of a valley whose sampled rise is ``rise`` and whose rise above its refined
+    (sub-sample) floor is ``refined_rise``: FAR_CLEARANCE for a valley alone (no ridge to
+    flood). Towards the parent (``towards_parent``) the stored rise is weighted by
+    ``_merge_weight``, so a valley about to be merged carries nothing."""
+    if not np.isfinite(rise):
+        return FAR_CLEARANCE
+    if not towards_parent:
+        return refined_rise
+    return refined_rise * _merge_weight(rise)
+
+
+@kernel
+def _region_centre(distance, j_floor, level, wheel_y):
+    """Wheel y of the gap-weighted centre of the region of a floor: where the gap is below
+    ``level`` (REGION_DEPTH above the floor, at most its ridges: see ``_gap_valleys``)."""
     n = distance.size
-    level = distance[j_floor] + PATCH_RIDGE
     total = 0.0
     moment = 0.0
     j = j_floor
@@ -557,13 +670,17 @@ def _region_centre(distance, j_floor, wheel_y):
         total += level - distance[j]
         moment += (level - distance[j]) * wheel_y[j]
         j += 1
+    if total <= 0.0:
+        return wheel_y[j_floor]
     return moment / total
 
 
 @kernel
 def _valley_quantities(
     j_min,
-    clearance,
+    rise,
+    share,
+    link,
     distance,
     rail_index,
     rail_t,
@@ -580,7 +697,9 @@ def _valley_quantities(
     row,
 ):
     """The Q_* quantities of the valley whose floor is wheel sample ``j_min`` into ``row``
-    (``lead``: each wheel sample's contact lead on the yawed wheel)."""
+    (``rise``, ``share``, ``link``: its ridge rise from the samples, the share it leaves above
+    that ridge, 1 if the ridge is towards its parent: see ``_gap_valleys``; ``lead``: each
+    wheel sample's contact lead on the yawed wheel)."""
     n = distance.size
     m = rail_y.size
     best = distance[j_min]
@@ -620,8 +739,10 @@ def _valley_quantities(
         rny += weight * (rail_normal_y[k] + t * (rail_normal_y[kn] - rail_normal_y[k]))
         rnz += weight * (rail_normal_z[k] + t * (rail_normal_z[kn] - rail_normal_z[k]))
     radius = nominal_radius - wz
-    # the fade of a sinking ridge (clearance - best) rides on the refined minimum
-    row[Q_CLEARANCE] = refined + (clearance - best)
+    row[Q_CLEARANCE] = refined
+    # the ridge stands that much higher above the refined floor than above the sampled one
+    row[Q_RIDGE_RISE] = _stored_rise(rise, rise + (best - refined), link == 1)
+    row[Q_RIDGE_SHARE] = share
     # rail normal n = (-sin(gamma), cos(gamma))
     row[Q_CONTACT_ANGLE] = np.arctan2(-rny, rnz)
     row[Q_ROLLING_RADIUS] = radius
@@ -646,6 +767,21 @@ def _empty_slot(nominal_radius, row):
     row[Q_WHEEL_CURVATURE_Y] = 0.0
     row[Q_RAIL_CURVATURE_Y] = 0.0
     row[Q_LEAD] = 0.0
+    row[Q_RIDGE_RISE] = 0.0
+    row[Q_RIDGE_SHARE] = 1.0
+
+
+@kernel
+def _strength(row):
+    """How much load a candidate's own patch can take, for the order of the slot matching: its
+    ridge rise (the penetration it keeps) plus the share of the joined region above the ridge
+    that it keeps, as FAR_CLEARANCE x (1 - share): the deepest valley first, a valley level
+    with its neighbour before one that keeps only its peak, a valley that has just appeared
+    (rise near zero, share 1) last; and at most the approach left before a valley comes
+    within LOOKUP_FAR_CLEARANCE of the rail (a valley millimetres away, alone beyond a
+    non-candidate stretch of the wheel, has no deeper neighbour but carries nothing)."""
+    keeps = row[Q_RIDGE_RISE] + (1.0 - row[Q_RIDGE_SHARE]) * FAR_CLEARANCE
+    return min(keeps, LOOKUP_FAR_CLEARANCE - row[Q_CLEARANCE])
 
 
 @numba.njit(cache=True)
@@ -655,36 +791,52 @@ def _assign_slots(
     """Put the ``n_found`` valleys (rows of ``found``) into the slots of ``out``.
 
     Each valley takes the slot whose valley at the first ``reference`` node (all slots empty:
-    no such node) had its region centre nearest on the wheel, within SLOT_MATCH, the closest
-    pairs first; the others likewise from the second reference node, then an empty slot, the
-    field-most valley the lowest one. So a patch
+    no such node) had its region centre nearest on the wheel, within SLOT_MATCH, the valleys
+    with the highest ridge rise first (the deepest valley first); the others likewise from the
+    second reference node, then an empty slot, the field-most valley the lowest one. So a patch
     keeps its slot from node to node, and a slot that gains or loses its patch does so
-    through the clearance growing to FAR_CLEARANCE between nodes.
+    through the clearance growing to FAR_CLEARANCE between nodes. The rise decides the order
+    because a valley that has just appeared (rise near zero, so it carries nothing) must not
+    take the slot of the valley that carries the load: where the floor of a flat tread region
+    jumps 16 mm between tilt nodes, the new valley can lie nearer to the reference's floor.
     """
     slot_of = np.empty(N_SLOTS, dtype=np.int64)
     taken = np.zeros(N_SLOTS, dtype=np.bool_)
     for v in range(N_SLOTS):
         slot_of[v] = -1
+    # valleys by decreasing rise (stable: equal rises keep their order along the wheel)
+    order = np.empty(N_SLOTS, dtype=np.int64)
+    strength = np.empty(N_SLOTS)
+    for v in range(n_found):
+        order[v] = v
+        strength[v] = _strength(found[v])
+    for a in range(1, n_found):
+        v = order[a]
+        b = a
+        while b > 0 and strength[order[b - 1]] < strength[v]:
+            order[b] = order[b - 1]
+            b -= 1
+        order[b] = v
     for r in range(reference.shape[0]):
-        for _ in range(n_found):
+        for a in range(n_found):
+            v = order[a]
+            if slot_of[v] >= 0:
+                continue
             best = SLOT_MATCH
-            best_v = -1
             best_s = -1
-            for v in range(n_found):
-                if slot_of[v] >= 0:
+            strong = strength[v] >= WEAK_RISE
+            for s in range(N_SLOTS):
+                if taken[s] or not reference[r, s, Q_CLEARANCE] < FAR_CLEARANCE:
                     continue
-                for s in range(N_SLOTS):
-                    if taken[s] or not reference[r, s, Q_CLEARANCE] < FAR_CLEARANCE:
-                        continue
-                    gap = abs(found_centre[v] - reference_centre[r, s])
-                    if gap < best:
-                        best = gap
-                        best_v = v
-                        best_s = s
-            if best_v < 0:
-                break
-            slot_of[best_v] = best_s
-            taken[best_s] = True
+                if strong and _strength(reference[r, s]) < WEAK_RISE:
+                    continue  # a valley that carries load does not take a weak one's slot
+                gap = abs(found_centre[v] - reference_centre[r, s])
+                if gap < best:
+                    best = gap
+                    best_s = s
+            if best_s >= 0:
+                slot_of[v] = best_s
+                taken[best_s] = True
     for v in range(n_found - 1, -1, -1):
         if slot_of[v] >= 0:
             continue

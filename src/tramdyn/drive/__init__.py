@@ -14,8 +14,14 @@ Kernels are numba functions on plain float64 arrays; equations, tuning and param
 docs/drive.md.
 """
 
-from tramdyn.drive.dcs import DriveLayout, drive_derivatives, drive_voltages, steady_drive_state
-from tramdyn.drive.edcs import EdcsBuffers, edcs_parameter_array, edcs_update
+from tramdyn.drive.dcs import (
+    DriveLayout,
+    drive_derivatives,
+    drive_power,
+    drive_voltages,
+    steady_drive_state,
+)
+from tramdyn.drive.edcs import EdcsBuffers, edcs_parameter_array, edcs_update, event_capacity
 from tramdyn.drive.escs import (
     drive_system_derivatives,
     escs_references,
@@ -30,11 +36,13 @@ __all__ = [
     "EdcsBuffers",
     "TorqueProgram",
     "drive_derivatives",
+    "drive_power",
     "drive_system_derivatives",
     "drive_voltages",
     "driver_torque",
     "edcs_parameter_array",
     "edcs_update",
+    "event_capacity",
     "escs_references",
     "initialise_escs_state",
     "load_drive",

@@ -33,11 +33,37 @@ sources:
   tram_setup: >-
     tramdyn.profiles.library.TRAM_SETUP: tram wheel in the 60R2 grooved rail, gauge 1435 mm
     measured 14 mm below the rail top, back-to-back 1380 mm, vertical rails, r0 = 0.33 m
+  italian_gauge: >-
+    "Track gauge in Italy" (dbpedia.org/resource/Track_gauge_in_Italy; it.wikipedia "Scartamento
+    in Italia"): the law of 28 July 1879 defined the normal gauge as 1500 mm between the rail
+    centres, i.e. 1445 mm between the inner faces; 1435 mm replaced it from the 1930s, the
+    Milan tramway network still has 1445 mm
+  spurmass: >-
+    "Spurmaß", de.wikipedia.org (citing EN 15313 and the BOStrab Technische Regeln
+    Spurführung): the wheelset gauge (Spurmaß, between the flange faces 10 mm from the
+    running circle, 1410-1426 mm for a standard-gauge wheelset) plus the play (Spurspiel)
+    gives the track gauge (plus about 1 mm from the different measuring heights)
   metro2020: >-
     "Modelling ambient vibration responses induced by operation of metro train on curved rail
     segment with small curvature radius", Mathematical Problems in Engineering 2020, article
     1584624, Table 6 (metro car: primary per axle box kx 6.6-10.6 MN/m, ky 5.2-7.8 MN/m,
     kz 1.7 MN/m; bogie frame 2.56-3.42 t); used only as an order-of-magnitude cross-check
+  freudenberg_conical: >-
+    "Springs last longer", Railway Gazette International (railwaygazette.com/news/
+    springs-last-longer/31748.article): Freudenberg Schwab conical rubber primary spring,
+    vertical 550 N/mm, transverse 6000 N/mm, longitudinal 10000 N/mm (ratio 1:11:18, "twice
+    the values previously achieved by standard springs")
+  metalastik_chevron: >-
+    Trelleborg Metalastik chevron springs: data sheet "Metalastik type Chevron Springs"
+    (applications LRV, metro, freight, coaches, locomotives; axle-box loads 16-120 kN,
+    vertical deflections 12-100 mm; three modes of flexibility, vertical, longitudinal,
+    lateral) and the Istanbul LRV press note (hancock.net.nz/2009/10/06/rail-bogie-springs:
+    fitted in pairs between axle and bogie frame, over 50 types)
+  chevron_steering: >-
+    abstract of a paper on primary suspensions with chevron rubber springs
+    (ec.newdu.com/h2335109.html): self-steering bogies can reduce the horizontal stiffness
+    of the primary suspension to half of that of conventional bogies at the same running
+    stability
   davis_area: >-
     A. A. Trani, CEE 3604 Rail Transportation, addendum "Rail resistance equations" (Virginia
     Tech), slide 3: modified Davis equation of AREA Committee 16,
@@ -52,19 +78,29 @@ profiles:
 
 contact:
   gauge:
-    value: 1.435
+    value: 1.445
     unit: "m"
     source: >-
-      tram_setup (standard gauge, as issue 5 asks; the Milan network and its Sirio cars use
-      1445 mm, atm7100)
+      atm7100 and sirio (the Milan network and its Sirio cars: 1445 mm; italian_gauge: the
+      1500 mm between rail centres of the Italian law of 1879, kept by the Milan tramway),
+      measured like tram_setup's 14 mm below the rail top
   gauge_height:
     value: 0.014
     unit: "m"
     source: "tram_setup"
   flange_back:
-    value: 1.380
+    value: 1.390
     unit: "m"
-    source: "tram_setup (back-to-back distance, tram practice on grooved rail)"
+    source: >-
+      spurmass rule gauge = wheelset gauge + play, the wheelset gauge being the back-to-back
+      plus two flange thicknesses: tram_setup's play (1435 - 1380 - 2 x 22 = 11 mm with the
+      tram wheel's 22 mm flange) kept on the 1445 mm gauge, 1445 - 44 - 11 = 1390 mm. The
+      flange then sits in the 36 mm 60R2 groove as in tram_setup: 5.5 mm to the gauge face,
+      8.5 mm to the guard (at the gauge height), so the gauge face guides; the groove admits
+      back-to-backs of 1373-1401 mm (gauge - 2 groove ... gauge - 2 flange), gauge-face
+      guidance needs more than 1387 mm (gauge - groove - flange); tram_setup's 1380 mm on
+      this gauge would put the flange back 3.5 mm from the guard (guard guidance on straight
+      track, contact 5 mm off the taping line). Milan's own wheelset data were not found
   inclination:
     value: 0.0
     unit: "-"
@@ -103,23 +139,25 @@ contact:
 bodies:
   carbody_a:
     mass:
-      value: 3428.0
+      value: 3241.5
       unit: "kg"
       source: >-
-        assumption: tare 41600 kg (atm7100) minus 4 running gears of 4020 kg = 25520 kg of
-        carbodies, shared at equal mass per metre (721.9 kg/m) over the 35.35 m:
-        4.75 m x 721.9 kg/m = 3429 kg, rounded to 3428 kg so that the carbodies sum to
-        25520 kg (docs/vehicle_parameters.md)
+        assumption: the middle modules A (carbodies 3 and 5). Tare 41600 kg (atm7100) minus
+        4 running gears of 4020 kg = 25520 kg of carbodies; the two end modules carry 700 kg
+        of end equipment each more (carbody_end.mass), the remaining 24120 kg are shared at
+        equal mass per metre over the 35.35 m (682.3 kg/m): 4.75 m x 682.3 kg/m = 3241 kg,
+        3241.5 kg so that 2 x 3941.5 + 2 x 3241.5 + 3 x 3718 = 25520 kg
+        (docs/vehicle_parameters.md)
     roll_inertia:
-      value: 4390.0
+      value: 4150.0
       unit: "kg m^2"
       source: "assumption: uniform box m (W^2 + H^2)/12, W = 2.4 m (atm7100), body height H = 3.1 m"
     pitch_inertia:
-      value: 9190.0
+      value: 8690.0
       unit: "kg m^2"
       source: "assumption: uniform box m (L^2 + H^2)/12, L = 4.75 m, H = 3.1 m"
     yaw_inertia:
-      value: 8090.0
+      value: 7650.0
       unit: "kg m^2"
       source: "assumption: uniform box m (L^2 + W^2)/12, L = 4.75 m, W = 2.4 m"
     cg_height:
@@ -135,24 +173,23 @@ bodies:
       source: >-
         atm7100 and sirio, derived: 7 sections 35.35 m minus 5 sections 25.15 m gives
         L_A + L_B = 10.2 m; 4 L_A + 3 L_B = 35.35 m gives L_A = 4.75 m (end and middle A modules
-        taken equal; lengths include the share of the articulation gaps)
+        taken equal, carbody_end.length; lengths include the share of the articulation gaps)
   carbody_b:
     mass:
-      value: 3936.0
+      value: 3718.0
       unit: "kg"
       source: >-
-        assumption: equal mass per metre as carbody_a, 5.45 m x 721.9 kg/m, rounded so that
-        4 x 3428 + 3 x 3936 = 25520 kg
+        assumption: equal mass per metre as carbody_a, 5.45 m x 682.3 kg/m = 3718 kg
     roll_inertia:
-      value: 5040.0
+      value: 4760.0
       unit: "kg m^2"
       source: "assumption: uniform box m (W^2 + H^2)/12, W = 2.4 m, H = 3.1 m"
     pitch_inertia:
-      value: 12890.0
+      value: 12180.0
       unit: "kg m^2"
       source: "assumption: uniform box m (L^2 + H^2)/12, L = 5.45 m, H = 3.1 m"
     yaw_inertia:
-      value: 11630.0
+      value: 10990.0
       unit: "kg m^2"
       source: "assumption: uniform box m (L^2 + W^2)/12, L = 5.45 m, W = 2.4 m"
     cg_height:
@@ -163,6 +200,47 @@ bodies:
       value: 5.45
       unit: "m"
       source: "atm7100 and sirio, derived: L_B = 10.2 m - L_A = 5.45 m (see carbody_a.length)"
+  carbody_end:
+    mass:
+      value: 3941.5
+      unit: "kg"
+      source: >-
+        assumption: the end modules A (carbodies 1 and 7): a middle module A (3241.5 kg)
+        plus 700 kg of end equipment. Front of this one-directional car (milanotram): driver's
+        cab with desk, controls, seat, partition and its own air conditioning (about 400 kg)
+        and the end structure (crash absorbers and anti-climber, folding coupler, front mask;
+        about 500 kg), about 900 kg; rear: the end structure and a shunting desk, about
+        500 kg. One carbody_end serves both ends, so each gets the mean, 700 kg. Not from a
+        public source: no mass data of the Sirio modules were found
+    roll_inertia:
+      value: 5050.0
+      unit: "kg m^2"
+      source: >-
+        assumption: uniform box m (W^2 + H^2)/12, W = 2.4 m, H = 3.1 m (the end equipment
+        taken spread like the rest of the body)
+    pitch_inertia:
+      value: 10570.0
+      unit: "kg m^2"
+      source: >-
+        assumption: uniform box m (L^2 + H^2)/12, L = 4.75 m, H = 3.1 m; the 700 kg at the
+        outer end (about 2 m from the centre) would add about 900 kg m^2 and move the centre
+        of mass about 0.35 m outwards, both neglected (the bogie under the module centre
+        carries the module's weight either way)
+    yaw_inertia:
+      value: 9300.0
+      unit: "kg m^2"
+      source: "assumption: uniform box m (L^2 + W^2)/12, L = 4.75 m, W = 2.4 m (as pitch_inertia)"
+    cg_height:
+      value: 1.60
+      unit: "m"
+      source: "assumption: as carbody_a"
+    length:
+      value: 4.75
+      unit: "m"
+      source: >-
+        assumption: as carbody_a (atm7100 and sirio give only L_A + L_B = 10.2 m and
+        2 L_end + L_B = 14.95 m, so one length must be assumed; end and middle modules A are
+        taken equal)
   bogie:
     mass:
       value: 1500.0
@@ -237,12 +315,12 @@ geometry:
     unit: "m"
     source: "assumption: bogie centred under its module A carbody"
   wheel_semi_spacing:
-    value: 0.745
+    value: 0.750
     unit: "m"
     source: >-
       assumption: each wheel's centre of mass (wheel and rotor) in the plane of its taping
-      line, half the taping-line distance of the tram wheel set-up: flange_back/2 + 55 mm
-      (tram-wheel profile) = 0.745 m
+      line, half the taping-line distance of the wheelset: flange_back/2 + 55 mm
+      (tram-wheel profile) = 0.750 m
   primary_semi_spacing:
     value: 1.00
     unit: "m"
@@ -281,24 +359,38 @@ suspension:
       value: 1.0e+7
       unit: "N/m"
       source: >-
-        assumption: rubber-metal (chevron) spring, stiff longitudinally to hold the axle bridge
-        square in the frame; metro2020 6.6-10.6 MN/m per axle box
+        freudenberg_conical, metro2020 and metalastik_chevron: rubber primaries per axle box
+        10 MN/m (conical spring), 6.6-10.6 MN/m (metro car); as multiples of kz, 3.9-6.2 kz
+        (metro car), about 9 kz (standard conical springs) to 18 kz (the new one), i.e.
+        7-32 MN/m with this kz. 10 MN/m = 5.6 kz: a non-steering bogie (barbera2014 section
+        2: parallel axles) of a light vehicle, the low half of the range; yaw stiffness per
+        axle 2 kx b^2 = 20 MN m/rad at the 1.0 m semi-spacing. Not chosen for the paper's
+        figure 5: over 7-16 MN/m its force crossover moves 429-468 m and its power crossover
+        stays beyond 500 m (docs/vehicle_parameters.md); halved stiffness is a self-steering
+        design (chevron_steering)
     ky:
-      value: 5.0e+6
+      value: 6.0e+6
       unit: "N/m"
-      source: "assumption: rubber-metal spring, metro2020 5.2-7.8 MN/m per axle box"
+      source: >-
+        freudenberg_conical and metro2020: 6.0 MN/m (conical spring), 5.2-7.8 MN/m (metro
+        car); as multiples of kz 3.1-4.6 (metro car), about 5.5 (standard conical springs)
+        to 11 (the new one), i.e. 5.5-20 MN/m with this kz; 6 MN/m = 3.3 kz, the low end:
+        lateral play in the axle guidance of a tram bogie with independent wheels
     kz:
       value: 1.8e+6
       unit: "N/m"
       source: >-
-        assumption: static deflection 12.4 mm under 22.3 kN per spring at full load
-        ((57.0 kN - unsprung 12.4 kN per axle)/2); metro2020 1.7 MN/m
+        metalastik_chevron (chevron primaries for axle-box loads of 16-120 kN with 12-100 mm
+        vertical deflection; LRVs among their uses) and metro2020 (1.7 MN/m): the stiff end,
+        static deflection 12.4 mm under the mean 22.3 kN per axle box at full load
+        ((57.0 kN - unsprung 12.4 kN per axle)/2; 11.4 mm on the end bogies, 13.4 mm on the
+        middle ones): a 350 mm floor over the bogie leaves little primary travel
     cx:
       value: 1.3e+4
       unit: "N s/m"
       source: "assumption: rubber loss factor 0.12, c = 0.12 kx/omega at 15 Hz"
     cy:
-      value: 6.4e+3
+      value: 7.6e+3
       unit: "N s/m"
       source: "assumption: rubber loss factor 0.12, c = 0.12 ky/omega at 15 Hz"
     cz:
@@ -427,6 +519,10 @@ loads:
       value: 0.0
       unit: "kg"
       source: "atm7100 (tare 41.6 t is the empty vehicle)"
+    payload_end:
+      value: 0.0
+      unit: "kg"
+      source: "atm7100 (tare 41.6 t is the empty vehicle)"
   full:
     payload_a:
       value: 658.0
@@ -441,6 +537,13 @@ loads:
       source: >-
         barbera2014 (57 kN mean axle load): 138.6 kg/m x 5.45 m, rounded so that
         4 x 658 + 3 x 755.5 = 4898.5 kg
+    payload_end:
+      value: 658.0
+      unit: "kg"
+      source: >-
+        barbera2014 (57 kN mean axle load): as payload_a, 138.6 kg/m x 4.75 m; the floor the
+        cab takes from passengers at the front (about 1.2 m, 170 kg) is neglected (below 2 %
+        of the end bogie's load)
 running_resistance:
   a:
     value: 848.0

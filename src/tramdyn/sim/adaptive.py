@@ -75,6 +75,8 @@ from tramdyn.drive.edcs import (
     S_MODE,
     edcs_update,
 )
+from tramdyn.drive.speed_profile import speed_profile_step, standing
+from tramdyn.drive.torque_program import A_BASE
 from tramdyn.kernel import kernel
 from tramdyn.sim.integrate import (
     AUTHORITY_CHANGE,
@@ -126,6 +128,7 @@ TIME_EPS = 1e-12
 
 # status codes beyond those of the right-hand side (0 ok, 1 NaN, 2 lateral range, 3 Y/Q)
 STATUS_STEP_TOO_SMALL = 4
+STATUS_RECORDS_FULL = 5  #: internal: the record rows given were too few
 
 # control array (persists between chunks)
 A_STEP = 0  #: proposed next step [s]
@@ -137,7 +140,9 @@ A_REJECT_STREAK = 5  #: rejections in a row
 A_FORCE_JACOBIAN = 6  #: 1: renew the Jacobian before the next attempt
 A_EDCS_STOP = 7  #: an EDCS sample the next step must end on [s] (−1: none)
 A_MIN_FREE_STEP = 8  #: smallest accepted step that was not shortened to a stop [s]
-N_CONTROL = 9
+A_DRIVER_NEXT = 9  #: index k of the speed-profile driver's next sample, at k · P_DRIVER_TIME
+A_HELD_TIME = 10  #: time the state was held standing at stops [s]
+N_CONTROL = 11
 
 # settings array (read only)
 P_MAX_STEP = 0  #: [s]
@@ -153,7 +158,8 @@ P_SAFETY = 9
 P_SHRINK_MIN = 10
 P_GROWTH_MAX = 11
 P_HOLD_GROWTH = 12
-N_SETTINGS = 13
+P_DRIVER_TIME = 13  #: sample period of the speed-profile driver [s]
+N_SETTINGS = 14
 CONTROLLER_SLOTS = {
     "refactor_up": P_REFACTOR_UP, "refactor_down": P_REFACTOR_DOWN,
     "filter_error": P_FILTER_ERROR, "rejections_renew": P_REJECTIONS_RENEW,
@@ -172,7 +178,7 @@ L_WORST = 6  #: index of the state with the largest error ratio
 N_LOG = 7
 
 # stop kinds
-STOP_EXACT = 0  #: the end of the run, an EDCS sample: end exactly there
+STOP_EXACT = 0  #: the end of the run, an EDCS or driver sample: end exactly there
 STOP_POSITION = 1  #: a discontinuity in the vehicle position
 STOP_TIME = 2  #: a discontinuity in time
 
@@ -230,16 +236,20 @@ def _copy(source, target):
 
 
 @kernel
-def _record(record_index, t, state, diagnostics, bogie_authority, record_time, record_state,
-            record_diag, record_authority):
-    record_time[record_index] = t
+def _record(row, t, state, diagnostics, bogie_authority, record_time, record_state,
+            record_diag, record_authority, record_driver, driver_state, recorded_driver):
+    """One record into row ``row`` of the record arrays (:class:`tramdyn.sim.records.
+    RecordBuffer`)."""
+    record_time[row] = t
     for k in range(state.size):
-        record_state[record_index, k] = state[k]
+        record_state[row, k] = state[k]
     for w in range(diagnostics.shape[0]):
         for c in range(N_DIAG):
-            record_diag[record_index, w, c] = diagnostics[w, c]
+            record_diag[row, w, c] = diagnostics[w, c]
     for b in range(bogie_authority.size):
-        record_authority[record_index, b] = bogie_authority[b]
+        record_authority[row, b] = bogie_authority[b]
+    for c in range(recorded_driver.size):
+        record_driver[row, c] = driver_state[recorded_driver[c]]
 
 
 @kernel
@@ -345,12 +355,17 @@ def _edcs_samples(t0, t1, torque1, speed1, edcs, sampling, bogie_authority, samp
 
 
 @kernel
-def _next_stop(t, t_end, state, k1, control, settings, stops, edcs_on, edcs_state):
+def _next_stop(t, t_end, state, k1, control, settings, stops, edcs_on, edcs_state,
+               driver_on):
     """(time, kind) of the first stop after t (see the module docstring); ``t_end`` is one
     (inf: none)."""
     position_stops, position_next, time_stops, time_next, index_s, index_speed = stops
     stop = t_end
     kind = STOP_EXACT
+    if driver_on:
+        sample = control[A_DRIVER_NEXT] * settings[P_DRIVER_TIME]
+        if sample < stop:
+            stop = sample
     if control[A_EDCS_STOP] > t + TIME_EPS and control[A_EDCS_STOP] < stop:
         stop = control[A_EDCS_STOP]
     if edcs_on:
@@ -398,22 +413,62 @@ def _pass_stops(t, state, stops):
 
 
 @kernel
+def _driver_samples(t, state, driver, control, settings):
+    """Run the speed-profile driver at its sample instants up to t (steps end on them, so one
+    is due at most), as the fixed-step engine runs it at a step's start: its torque is written
+    into the torque program and held until the next sample; standing at a stop, the state's
+    velocities are set to zero once and the state is then held (``at_rest``).
+
+    Returns True when the right-hand side at (t, state) has changed (a new torque, the state
+    set to rest, the rest ended).
+    """
+    (driver_on, index_s, index_speed, driver_params, limit_s, limit_v, stop_s, stop_dwell,
+     driver_state, stop_times, program, at_rest, velocity_start) = driver
+    period = settings[P_DRIVER_TIME]
+    changed = False
+    while control[A_DRIVER_NEXT] * period <= t + TIME_EPS:
+        sample = control[A_DRIVER_NEXT] * period
+        before = program[A_BASE]
+        program[A_BASE] = speed_profile_step(
+            sample, period, state[index_s], state[index_speed], driver_params, limit_s, limit_v,
+            stop_s, stop_dwell, driver_state, stop_times,
+        )
+        if program[A_BASE] != before:
+            changed = True
+        rest = standing(driver_state, stop_dwell)
+        if rest > 0.0 and at_rest[0] == 0.0:
+            # standing at a stop: every velocity (bodies, spins, the speed) to zero, held so
+            for k in range(velocity_start, index_s):
+                state[k] = 0.0
+            state[index_speed] = 0.0
+        if rest != at_rest[0]:
+            changed = True
+        at_rest[0] = rest
+        control[A_DRIVER_NEXT] += 1.0
+    return changed
+
+
+@kernel
 def run_adaptive(
     t,
     t_end,
     final,
     state,
     record_index,
+    record_base,
+    n_records,
     record_time,
     record_state,
     record_diag,
     record_authority,
+    record_driver,
+    recorded_driver,
     args,
     work,
     edcs_on,
     edcs,
     wheel_speed,
-    torque_reference,
+    torque_request,
     bogie_authority,
     sampling,
     safety,
@@ -427,27 +482,36 @@ def run_adaptive(
     counters,
     log,
     log_count,
+    driver,
 ):
     """Advance from (t, state) with error-controlled Rosenbrock-W steps, in place, to the first
     accepted step at or past ``t_end`` (``final``: the last step ends on t_end exactly).
 
-    Returns (t, record_index, status). Records (into ``record_*``) every record instant
-    k · settings[P_RECORD_INTERVAL] passed, by dense output: the cubic Hermite interpolant of
-    the step (states and derivatives at both ends, third order) and the right-hand side at it
-    for the forces, so that the trajectory does not depend on the output rate.
+    Returns (t, record_index, status). Records every record instant k · settings[
+    P_RECORD_INTERVAL] passed, for k < ``n_records`` (global record numbers; record k goes into
+    row k − ``record_base`` of ``record_*``, :class:`tramdyn.sim.records.RecordBuffer`, which
+    must have room for every record instant up to a step past t_end), by dense output: the
+    cubic Hermite interpolant of the step (states and derivatives at both ends, third order)
+    and the right-hand side at it for the forces, so that the trajectory does not depend on
+    the output rate. ``record_driver`` receives the driver's state entries
+    ``recorded_driver``.
 
     ``work`` = (k1, k_next, y_new, stage point, stage derivative, error, diagnostics,
-    diagnostics at the step's end, diagnostics of the stages, torque references and wheel
+    diagnostics at the step's end, diagnostics of the stages, torque requests and wheel
     speeds at the step's end). ``sampling`` = (EDCS sample period (unused: settings), next
-    sample index [1], previous torque references, previous wheel speeds, interpolated torque
-    references, interpolated wheel speeds, saved EDCS state, saved ring slots, saved counters
-    [3]). ``jacobian`` = (authority per axle and saturated flag per wheel at the last update,
-    torque limit of the references). ``tableau`` = :func:`embedded_tableau` + stage storage.
-    ``tolerance`` = (atol, rtol) per state (atol inf: not in the norm). ``stops`` =
-    (vehicle positions of discontinuities, sorted; next index [1]; times of discontinuities,
-    sorted; next index [1]; index of s; index of V). ``control``, ``settings``: the A_* and P_*
-    arrays. ``safety`` as in :func:`tramdyn.sim.integrate.run_chunk`. ``log`` (rows × N_LOG)
-    receives one row per attempted step while ``log_count[0]`` is below its size.
+    sample index [1], previous torque requests, previous wheel speeds, interpolated torque
+    requests, interpolated wheel speeds, saved EDCS state, saved ring slots, saved counters
+    [3]); the EDCS watches the ESCS's torque requests (``torque_request``, written by the
+    right-hand side). ``jacobian`` = (authority per axle and saturated flag per wheel at the
+    last update, torque limit of the references). ``tableau`` = :func:`embedded_tableau` +
+    stage storage. ``tolerance`` = (atol, rtol) per state (atol inf: not in the norm).
+    ``stops`` = (vehicle positions of discontinuities, sorted; next index [1]; times of
+    discontinuities, sorted; next index [1]; index of s; index of V). ``control``,
+    ``settings``: the A_* and P_* arrays. ``safety`` as in
+    :func:`tramdyn.sim.integrate.run_chunk`. ``log`` (rows × N_LOG) receives one row per
+    attempted step while ``log_count[0]`` is below its size. ``driver`` as in
+    :func:`tramdyn.sim.integrate.run_chunk`: with it on, the driver is a sampled controller
+    (:func:`_driver_samples`) every settings[P_DRIVER_TIME], every sample a stop.
     """
     (k1, k_next, y_new, stage, k_stage, error, diagnostics, diag_next, diag_stage, torque_now,
      speed_now) = work
@@ -462,35 +526,81 @@ def run_adaptive(
     axle_authority = edcs[9]
     edcs_state = edcs[1]
     torque_prev, speed_prev = sampling[2], sampling[3]
+    driver_on = driver[0]
+    driver_state, at_rest = driver[8], driver[11]
     sample_time = settings[P_SAMPLE_TIME]
     max_step = settings[P_MAX_STEP]
-    n_records = record_time.size
+    n_rows = record_time.size
     n_wheels = diagnostics.shape[0]
 
+    if driver_on:
+        _driver_samples(t, state, driver, control, settings)
     status = rhs(t, state, k1, *args, diagnostics)
     counters[C_RHS] += 1
     if status != 0:
         return t, record_index, status
     if edcs_on and sampling[1][0] * sample_time <= t + TIME_EPS:
         # samples up to the start (t = 0 of a run): the signals of this state
-        _copy(torque_reference, torque_prev)
+        _copy(torque_request, torque_prev)
         _copy(wheel_speed, speed_prev)
-        _, moved = _edcs_samples(t, t, torque_reference, wheel_speed, edcs, sampling,
+        _, moved = _edcs_samples(t, t, torque_request, wheel_speed, edcs, sampling,
                                  bogie_authority, sample_time)
         if moved:
             rhs(t, state, k1, *args, diagnostics)
             counters[C_RHS] += 1
-    _copy(torque_reference, torque_prev)
+    _copy(torque_request, torque_prev)
     _copy(wheel_speed, speed_prev)
     _pass_stops(t, state, stops)
 
     interval = settings[P_RECORD_INTERVAL]
     if record_index < n_records and t >= record_index * interval - 1e-9:
-        _record(record_index, t, state, diagnostics, bogie_authority, record_time,
-                record_state, record_diag, record_authority)
+        if record_index - record_base >= n_rows:
+            return t, record_index, STATUS_RECORDS_FULL
+        _record(record_index - record_base, t, state, diagnostics, bogie_authority,
+                record_time, record_state, record_diag, record_authority, record_driver,
+                driver_state, recorded_driver)
         record_index += 1
     end_stop = t_end if final else math.inf
     while t < t_end - TIME_EPS:
+        if driver_on and at_rest[0] > 0.0:
+            # -- standing at a stop: the state held up to the driver's next sample -----------
+            t_next = min(control[A_DRIVER_NEXT] * settings[P_DRIVER_TIME], end_stop)
+            while record_index < n_records:
+                t_record = record_index * interval
+                if t_record > t_next + 1e-12:
+                    break
+                if record_index - record_base >= n_rows:
+                    return t, record_index, STATUS_RECORDS_FULL
+                _record(record_index - record_base, t_record, state, diagnostics,
+                        bogie_authority, record_time, record_state, record_diag,
+                        record_authority, record_driver, driver_state, recorded_driver)
+                record_index += 1
+            moved = False
+            if edcs_on:
+                # the EDCS keeps sampling (the signals of the held state)
+                _copy(torque_request, torque_now)
+                _copy(wheel_speed, speed_now)
+                _copy(torque_now, torque_prev)
+                _copy(speed_now, speed_prev)
+                while sampling[1][0] * sample_time <= t_next + TIME_EPS:
+                    inside, changed = _edcs_samples(t, t_next, torque_now, speed_now, edcs,
+                                                    sampling, bogie_authority, sample_time)
+                    moved = moved or changed
+                    if inside < 0.0:
+                        break
+            control[A_HELD_TIME] += t_next - t
+            t = t_next
+            _pass_stops(t, state, stops)
+            _driver_samples(t, state, driver, control, settings)
+            if at_rest[0] == 0.0:
+                control[A_FORCE_JACOBIAN] = 1.0  # moving again: a fresh W for the first step
+            status = rhs(t, state, k1, *args, diagnostics)
+            counters[C_RHS] += 1
+            _copy(torque_request, torque_prev)
+            _copy(wheel_speed, speed_prev)
+            if status != 0:
+                return t, record_index, status
+            continue
         # -- the matrices ------------------------------------------------------------------
         refresh = control[A_FORCE_JACOBIAN] != 0.0 or control[A_FACTOR_STEP] == 0.0
         if t - control[A_JACOBIAN_TIME] >= settings[P_JACOBIAN_INTERVAL]:
@@ -508,7 +618,7 @@ def run_adaptive(
         # -- the step size ----------------------------------------------------------------
         h = min(control[A_STEP], max_step)
         stop, kind = _next_stop(t, end_stop, state, k1, control, settings, stops, edcs_on,
-                                edcs_state)
+                                edcs_state, driver_on)
         landing = False
         if kind != STOP_EXACT and stop - t <= 2.0 * MARGIN:
             # a discontinuity as good as reached: step over it and start afresh behind it
@@ -537,7 +647,7 @@ def run_adaptive(
                 saturated_at_update[w] = _on_limit(
                     diagnostics[w, D_TORQUE_REFERENCE], torque_limit
                 )
-            compute_jacobian(t, state, k1, args, blocks, counters)
+            compute_jacobian(t, state, k1, args, blocks, counters, diagnostics)
             matrices = 1.0
             control[A_JACOBIAN_TIME] = t
             control[A_FORCE_JACOBIAN] = 0.0
@@ -628,7 +738,7 @@ def run_adaptive(
                 )
         status = rhs(t_new, y_new, k_next, *args, diag_next)
         counters[C_RHS] += 1
-        _copy(torque_reference, torque_now)
+        _copy(torque_request, torque_now)
         _copy(wheel_speed, speed_now)
         # -- records in (t, t_new]: dense output (the authority is the step's) ---------------
         records_before = record_index
@@ -637,16 +747,21 @@ def run_adaptive(
             t_record = record_index * interval
             if t_record > t_new + 1e-12:
                 break
+            row = record_index - record_base
+            if row >= n_rows:
+                return t, record_index, STATUS_RECORDS_FULL
             if t_record >= t_new - 1e-12 or span <= 0.0:
-                _record(record_index, t_new, y_new, diag_next, bogie_authority, record_time,
-                        record_state, record_diag, record_authority)
+                _record(row, t_new, y_new, diag_next, bogie_authority, record_time,
+                        record_state, record_diag, record_authority, record_driver,
+                        driver_state, recorded_driver)
             else:
                 theta = min(1.0, max(0.0, (t_record - t) / span))
                 _interpolate(theta, span, state, k1, y_new, k_next, stage)
                 rhs(t_record, stage, k_stage, *args, diag_stage)
                 counters[C_RHS] += 1
-                _record(record_index, t_record, stage, diag_stage, bogie_authority,
-                        record_time, record_state, record_diag, record_authority)
+                _record(row, t_record, stage, diag_stage, bogie_authority, record_time,
+                        record_state, record_diag, record_authority, record_driver,
+                        driver_state, recorded_driver)
             record_index += 1
         moved = False
         if edcs_on and sampling[1][0] * sample_time <= t_new + TIME_EPS:
@@ -668,10 +783,12 @@ def run_adaptive(
         t = t_new
         k1, k_next = k_next, k1
         diagnostics, diag_next = diag_next, diagnostics
-        if moved:  # the authority moved at t: the next step starts from the new one
+        if driver_on and _driver_samples(t, state, driver, control, settings):
+            moved = True  # a new driver torque (or the state set to rest) from t on
+        if moved:  # the right-hand side changed at t: the next step starts from the new one
             rhs(t, state, k1, *args, diagnostics)
             counters[C_RHS] += 1
-            _copy(torque_reference, torque_now)
+            _copy(torque_request, torque_now)
             _copy(wheel_speed, speed_now)
         _copy(torque_now, torque_prev)
         _copy(speed_now, speed_prev)

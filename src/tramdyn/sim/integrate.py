@@ -51,6 +51,8 @@ import math
 import numpy as np
 
 from tramdyn.drive.edcs import S_AUTHORITY, edcs_update
+from tramdyn.drive.speed_profile import speed_profile_step, standing
+from tramdyn.drive.torque_program import A_BASE
 from tramdyn.kernel import kernel
 from tramdyn.sim.rhs import D_TORQUE_REFERENCE, N_DIAG, rhs
 
@@ -225,15 +227,30 @@ def lu_solve(lu, n, pivots, x):
 
 
 @kernel
-def compute_jacobian(t, state, f0, args, blocks, counters):
+def compute_jacobian(t, state, f0, args, blocks, counters, diagnostics0):
     """Forward-difference Jacobian blocks at (t, state), with f0 = f(t, state), kept raw in
-    ``blocks`` for :func:`factor_blocks`."""
+    ``blocks`` for :func:`factor_blocks` (which scales them by γ h for a step h and inverts).
+
+    With the speed row on (variable speed, :func:`allocate_blocks`), also the row of the
+    vehicle speed: its derivative with respect to each block's states, from the change of
+    that block's wheels' longitudinal contact forces (``diagnostics0``: the per-wheel
+    diagnostics at (t, state); block b holds the wheels 2b and 2b + 1), and with respect to
+    the speed itself. Every body's longitudinal velocity row holds −dV/dt (its frame's
+    acceleration, see :mod:`tramdyn.sim.rhs`); that part is taken out of the blocks (its
+    derivative is the speed row's, handled exactly by :func:`solve_blocks`), so the blocks
+    keep only the rest of those rows.
+    """
     block_index, block_size, perturbed, f_perturbed, steps, scratch = (
         blocks[0], blocks[1], blocks[5], blocks[6], blocks[7], blocks[8],
     )
-    jacobian, speed_difference, speed_step = blocks[13], blocks[14], blocks[15]
+    speed_row_setup, x_row = blocks[16], blocks[17]
+    jacobian, speed_difference, speed_change = blocks[19], blocks[20], blocks[21]
+    row_change, row_inverse_step = blocks[22], blocks[23]
     n_blocks, width = block_index.shape
     diagnostics = scratch
+    speed_row_on = speed_row_setup[0] > 0.0
+    inverse_mass = speed_row_setup[1]
+    speed_index = blocks[12][0]
     for k in range(width):
         for i in range(state.size):
             perturbed[i] = state[i]
@@ -250,23 +267,34 @@ def compute_jacobian(t, state, f0, args, blocks, counters):
             continue
         rhs(t, perturbed, f_perturbed, *args, diagnostics)
         counters[C_RHS] += 1
+        frame = f_perturbed[speed_index] - f0[speed_index] if speed_row_on else 0.0
         for b in range(n_blocks):
             if k < block_size[b]:
                 inverse_step = 1.0 / steps[b]
                 for i in range(block_size[b]):
                     row = block_index[b, i]
-                    jacobian[b, i, k] = (f_perturbed[row] - f0[row]) * inverse_step
+                    change = f_perturbed[row] - f0[row]
+                    if i == x_row[b]:
+                        change += frame  # without the frame's acceleration (see above)
+                    jacobian[b, i, k] = change * inverse_step
+                if speed_row_on:
+                    # the speed's acceleration is the sum of the contact forces over the mass
+                    change = 0.0
+                    for w in (2 * b, 2 * b + 1):
+                        change += diagnostics[w, 0] - diagnostics0[w, 0]
+                    row_change[b, k] = change
+                    row_inverse_step[b, k] = inverse_step
     # the column of the vehicle speed: the creepages of every wheel depend on it stiffly, and a
     # W without it loses an order where the speed changes (traction, braking: the wheel spins
     # lag the speed by O(dt), -1.8 % in the acceleration at 0.5 ms without it)
-    speed_index = blocks[12][0]
     for i in range(state.size):
         perturbed[i] = state[i]
     step = JACOBIAN_RELATIVE_STEP * max(abs(state[speed_index]), JACOBIAN_STEP_FLOOR)
     perturbed[speed_index] = state[speed_index] + step
-    speed_step[0] = perturbed[speed_index] - state[speed_index]
+    speed_change[0] = perturbed[speed_index] - state[speed_index]
     rhs(t, perturbed, f_perturbed, *args, diagnostics)
     counters[C_RHS] += 1
+    speed_change[1] = f_perturbed[speed_index] - f0[speed_index] if speed_row_on else 0.0
     for b in range(n_blocks):
         for i in range(block_size[b]):
             row = block_index[b, i]
@@ -277,43 +305,92 @@ def compute_jacobian(t, state, f0, args, blocks, counters):
 @kernel
 def factor_blocks(gamma_dt, blocks, counters):
     """The inverse of I − γ dt J of every block from the raw blocks of
-    :func:`compute_jacobian` (``gamma_dt`` = γ dt), and the speed column scaled by γ dt."""
+    :func:`compute_jacobian` (``gamma_dt`` = γ dt), the speed column (and row, with the speed
+    row on) scaled by γ dt, and the speed's Schur complement."""
     block_index, block_size, matrices, pivots, ok = (
         blocks[0], blocks[1], blocks[2], blocks[3], blocks[4],
     )
-    jacobian, speed_difference, speed_step = blocks[13], blocks[14], blocks[15]
+    coupling, speed_row, u_speed, schur, speed_row_setup, x_row = (
+        blocks[11], blocks[13], blocks[14], blocks[15], blocks[16], blocks[17],
+    )
+    jacobian, speed_difference, speed_change = blocks[19], blocks[20], blocks[21]
+    row_change, row_inverse_step, gauss_jordan = blocks[22], blocks[23], blocks[24][0] > 0.0
+    speed_row_on = speed_row_setup[0] > 0.0
+    inverse_mass = speed_row_setup[1]
     n_blocks = block_index.shape[0]
-    coupling = blocks[11]
+    step = speed_change[0]
+    frame = speed_change[1]
     for b in range(n_blocks):
         n = block_size[b]
         for i in range(n):
-            coupling[b, i] = gamma_dt * speed_difference[b, i] / speed_step[0]
             for k in range(n):
                 matrices[b, i, k] = (1.0 if i == k else 0.0) - gamma_dt * jacobian[b, i, k]
+            coupling[b, i] = gamma_dt * speed_difference[b, i] / step
+            if i == x_row[b]:
+                # the frame's acceleration taken out, and the −1 of eliminating it through the
+                # speed's row: (B x)_u = r_u + r_V + (γ dt ∂f̃_u/∂V − 1) x_V
+                coupling[b, i] += gamma_dt * frame / step - 1.0
+        if speed_row_on:
+            for k in range(n):
+                speed_row[b, k] = (
+                    -gamma_dt * row_change[b, k] * inverse_mass * row_inverse_step[b, k]
+                )
+    speed_diagonal = 1.0 - gamma_dt * frame / step
     # the explicit inverse of every block: a solve is then one dense matrix-vector product,
     # summed column by column so that the inner loop has no dependency chain and vectorises
     # (row-wise dot products and forward/back substitution are bound by the latency of their
     # running sums: about 3 µs per step on module-a, as much as a right-hand side). It is
-    # stored transposed (column j contiguous), i.e. it is the inverse of the transposed block,
-    # computed in place by Gauss-Jordan elimination: n³ multiply-adds, against 7n³/3 for an LU
-    # factorisation followed by n solves (the error-controlled method re-factorises often)
+    # stored transposed (column j contiguous). The error-controlled methods re-factorise at
+    # every change of the step and invert in place by Gauss-Jordan elimination (n³
+    # multiply-adds, the inverse of the transposed block); the fixed-step methods keep the LU
+    # factorisation followed by n solves (7n³/3; their results stay as they were)
     inverses = blocks[10]
+    local = blocks[9]
     for b in range(n_blocks):
         n = block_size[b]
-        for i in range(n):
-            for k in range(n):
-                inverses[b, k, i] = matrices[b, i, k]
-        ok[b] = invert_in_place(inverses[b], n, pivots[b])
+        if gauss_jordan:
+            for i in range(n):
+                for k in range(n):
+                    inverses[b, k, i] = matrices[b, i, k]
+            ok[b] = invert_in_place(inverses[b], n, pivots[b])
+            if not ok[b]:
+                counters[C_FACTOR_FAILURES] += 1
+            continue
+        ok[b] = lu_factor(matrices[b], n, pivots[b])
         if not ok[b]:
             counters[C_FACTOR_FAILURES] += 1
+            continue
+        for j in range(n):
+            for i in range(n):
+                local[i] = 1.0 if i == j else 0.0
+            lu_solve(matrices[b], n, pivots[b], local)
+            for i in range(n):
+                inverses[b, j, i] = local[i]  # stored transposed: column j is contiguous
+    if speed_row_on:
+        # Schur complement of the speed: u_b = B_b⁻¹ c_b (c_b the coupling column), and
+        # δ + Σ_b ρ_b · u_b (ρ_b the speed row over block b, δ its diagonal)
+        total = speed_diagonal
+        for b in range(n_blocks):
+            n = block_size[b]
+            for i in range(n):
+                u_speed[b, i] = 0.0
+            if not ok[b]:
+                continue
+            for j in range(n):
+                for i in range(n):
+                    u_speed[b, i] += inverses[b, j, i] * coupling[b, j]
+            for i in range(n):
+                total += speed_row[b, i] * u_speed[b, i]
+        schur[0] = total
     counters[C_FACTORIZATIONS] += 1
 
 
 @kernel
-def update_blocks(t, state, f0, gamma_dt, args, blocks, counters):
+def update_blocks(t, state, f0, gamma_dt, args, blocks, counters, diagnostics0):
     """Forward-difference Jacobian blocks at (t, state), with f0 = f(t, state), and the
-    inverse of I − γ dt J of every block (``gamma_dt`` = γ dt)."""
-    compute_jacobian(t, state, f0, args, blocks, counters)
+    inverse of I − γ dt J of every block (``gamma_dt`` = γ dt): :func:`compute_jacobian`, then
+    :func:`factor_blocks`."""
+    compute_jacobian(t, state, f0, args, blocks, counters, diagnostics0)
     factor_blocks(gamma_dt, blocks, counters)
 
 
@@ -328,7 +405,11 @@ def solve_blocks(blocks, vector):
     block_index, block_size, ok, result, inverses, coupling = (
         blocks[0], blocks[1], blocks[4], blocks[9], blocks[10], blocks[11],
     )
-    speed = vector[blocks[12][0]]
+    speed_index = blocks[12][0]
+    if blocks[16][0] > 0.0:
+        _solve_with_speed_row(blocks, vector, speed_index)
+        return
+    speed = vector[speed_index]
     for b in range(block_index.shape[0]):
         if not ok[b]:
             continue
@@ -344,6 +425,49 @@ def solve_blocks(blocks, vector):
 
 
 @kernel
+def _solve_with_speed_row(blocks, vector, speed_index):
+    """:func:`solve_blocks` with the speed's row: the blocks and the speed form an arrow
+    matrix, solved through the speed's Schur complement (:func:`update_blocks`):
+    y_b = B_b⁻¹ r_b, x_V = (r_V − Σ ρ_b · y_b) / (δ + Σ ρ_b · u_b), x_b = y_b + u_b x_V."""
+    block_index, block_size, ok, result, inverses = (
+        blocks[0], blocks[1], blocks[4], blocks[9], blocks[10],
+    )
+    speed_row, u_speed, schur, x_row, explicit_x = (
+        blocks[13], blocks[14], blocks[15], blocks[17], blocks[18],
+    )
+    r_speed = vector[speed_index]
+    right = r_speed
+    for b in range(block_index.shape[0]):
+        n = block_size[b]
+        if ok[b]:
+            for i in range(n):
+                result[i] = 0.0
+            for j in range(n):
+                x = vector[block_index[b, j]]
+                if j == x_row[b]:
+                    x += r_speed
+                for i in range(n):
+                    result[i] += inverses[b, j, i] * x
+            for i in range(n):
+                vector[block_index[b, i]] = result[i]
+        for i in range(n):
+            right -= speed_row[b, i] * vector[block_index[b, i]]
+    speed = right / schur[0]
+    vector[speed_index] = speed
+    for b in range(block_index.shape[0]):
+        if not ok[b]:
+            if x_row[b] >= 0:
+                vector[block_index[b, x_row[b]]] += r_speed - speed
+            continue
+        for i in range(block_size[b]):
+            vector[block_index[b, i]] += u_speed[b, i] * speed
+    # the longitudinal velocity rows outside the blocks: their −dV/dt part takes the speed's
+    # implicit increment instead of its explicit one
+    for k in range(explicit_x.size):
+        vector[explicit_x[k]] += r_speed - speed
+
+
+@kernel
 def _on_limit(torque_reference, torque_limit):
     """1.0 when a wheel's torque reference [N m] is on its limit, else 0.0."""
     return 1.0 if abs(torque_reference) >= torque_limit else 0.0
@@ -351,13 +475,30 @@ def _on_limit(torque_reference, torque_limit):
 
 @kernel
 def _start_of_step(
-    t, state, dt, k1, args, diagnostics, counters, edcs_on, edcs, wheel_speed, torque_reference,
-    bogie_authority, safety,
+    t, state, dt, k1, args, diagnostics, counters, edcs_on, edcs, wheel_speed, torque_request,
+    bogie_authority, safety, driver,
 ):
-    """f(t, state) into k1, the derailment check and the EDCS logic of one step.
+    """The driver's speed profile, f(t, state) into k1, the derailment check and the EDCS logic
+    of one step.
 
     Returns (status, authority_changed).
     """
+    (driver_on, index_s, index_speed, driver_params, limit_s, limit_v, stop_s, stop_dwell,
+     driver_state, stop_times, program, at_rest, velocity_start) = driver
+    if driver_on:
+        # the speed-profile driver sets the torque program's torque, held over the step
+        program[A_BASE] = speed_profile_step(
+            t, dt, state[index_s], state[index_speed], driver_params, limit_s, limit_v, stop_s,
+            stop_dwell, driver_state, stop_times,
+        )
+        rest = standing(driver_state, stop_dwell)
+        if rest > 0.0 and at_rest[0] == 0.0:
+            # standing at a stop: every velocity (bodies, spins, the speed) to zero, held so
+            # (run_chunk does not step the state while at_rest is set)
+            for k in range(velocity_start, index_s):
+                state[k] = 0.0
+            state[index_speed] = 0.0
+        at_rest[0] = rest
     status = rhs(t, state, k1, *args, diagnostics)
     counters[C_RHS] += 1
     if status != 0:
@@ -388,20 +529,23 @@ def _start_of_step(
             axle_bogie_index,
             axle_authority,
         ) = edcs
-        before = 0.0
-        for a in range(axle_authority.size):
-            before += axle_authority[a]
         edcs_update(
-            t, dt, torque_reference, wheel_speed, trailing_wheels, edcs_params,
+            t, dt, torque_request, wheel_speed, trailing_wheels, edcs_params,
             edcs_state, edcs_ring, event_time, event_bogie, event_kind, event_count,
             axle_bogie_index, axle_authority,
         )
-        after = 0.0
-        for a in range(axle_authority.size):
-            after += axle_authority[a]
+        # bogie by bogie (bogie_authority holds the authorities k1 was evaluated with): a sum
+        # over the axles missed two bogies ramping in opposite directions at once (one shaft
+        # switching on while another switches off, both at 10 1/s), which left k1 from the old
+        # authorities; W renewed on such a step then differenced f(new) against f(old), whose
+        # O(1/step) columns blew the drive currents up within a step (line, tram35, edcs:
+        # "derailment" at t = 146.5 s with B1 on and B4 off, seeds 5 and 10)
+        moved = False
         for b in range(bogie_authority.size):
+            if edcs_state[b, S_AUTHORITY] != bogie_authority[b]:
+                moved = True
             bogie_authority[b] = edcs_state[b, S_AUTHORITY]
-        if after != before:  # the authority moved: the step starts from the new one
+        if moved:  # the authority moved: the step starts from the new one
             rhs(t, state, k1, *args, diagnostics)
             counters[C_RHS] += 1
             changed = True
@@ -432,13 +576,16 @@ def run_chunk(
     edcs_on,
     edcs,
     wheel_speed,
-    torque_reference,
+    torque_request,
     bogie_authority,
     safety,
     blocks,
     jacobian,
     tableau,
     counters,
+    driver,
+    record_driver,
+    recorded_driver,
 ):
     """Advance ``n_steps`` steps of ``method`` from (t, state) in place; record every
     ``record_every``.
@@ -446,14 +593,23 @@ def run_chunk(
     Returns (t, step_counter, record_index, status). Recording happens before a step whose
     global index is a multiple of ``record_every``, so record 0 is the initial state.
 
-    With ``edcs_on`` the switching logic runs once per step, at the step's start, on the ESCS
-    references and wheel speeds of that state (``edcs`` holds the arguments of
+    With ``edcs_on`` the switching logic runs once per step, at the step's start, on the torque
+    requests of the ESCS (``torque_request``, before the drive's limit) and wheel speeds of
+    that state (``edcs`` holds the arguments of
     :func:`tramdyn.drive.edcs.edcs_update` after the two signals); it writes the axles' shaft
     authority, which the right-hand side reads, and is then held over the step.
 
     ``safety`` = (Y/Q limit, distance [m], per-wheel distance run above it, index of the speed
     in the state): a wheel whose derailment quotient stays above the limit over that distance
     stops the run (status 3).
+
+    ``driver`` = (on, index of s and of the speed in the state, then the arrays of
+    :func:`tramdyn.drive.speed_profile.speed_profile_step` from its parameters to the stop
+    times, then the torque-program array the right-hand side reads, the at-rest flag (array of
+    one) and the index of the first velocity state): with ``on`` the speed-profile driver runs
+    once per step, at its start, and sets the program's torque; while it stands at a stop
+    (:func:`tramdyn.drive.speed_profile.standing`) the state is held with its velocities zero;
+    ``record_driver`` (records × columns) receives its state entries ``recorded_driver``.
 
     Rosenbrock methods only: ``blocks`` are the Jacobian blocks (:func:`allocate_blocks`),
     ``jacobian`` = (steps between updates, steps since the last update (array of one), shaft
@@ -470,7 +626,7 @@ def run_chunk(
     for _ in range(n_steps):
         status, authority_changed = _start_of_step(
             t, state, dt, k1, args, diagnostics, counters, edcs_on, edcs, wheel_speed,
-            torque_reference, bogie_authority, safety,
+            torque_request, bogie_authority, safety, driver,
         )
         if status != 0:
             return t, step_counter, record_index, status
@@ -483,7 +639,15 @@ def run_chunk(
                     record_diag[record_index, w, c] = diagnostics[w, c]
             for b in range(bogie_authority.size):
                 record_authority[record_index, b] = bogie_authority[b]
+            driver_state = driver[8]
+            for c in range(recorded_driver.size):
+                record_driver[record_index, c] = driver_state[recorded_driver[c]]
             record_index += 1
+        if driver[11][0] > 0.0:  # standing at a stop: the state is held
+            t += dt
+            step_counter += 1
+            since_update[0] = refresh_every  # the first step after it renews W
+            continue
         if method == METHOD_ROSENBROCK:
             refresh = since_update[0] >= refresh_every
             if authority_changed:
@@ -506,7 +670,7 @@ def run_chunk(
                     saturated_at_update[w] = _on_limit(
                         diagnostics[w, D_TORQUE_REFERENCE], torque_limit
                     )
-                update_blocks(t, state, k1, gamma * dt, args, blocks, counters)
+                update_blocks(t, state, k1, gamma * dt, args, blocks, counters, diagnostics)
                 since_update[0] = 0
             since_update[0] += 1
             for i in range(n_stages):
@@ -569,13 +733,22 @@ def allocate(n_state: int, n_wheels: int) -> tuple[np.ndarray, ...]:
 
 
 def allocate_blocks(
-    block_index: np.ndarray, n_state: int, n_wheels: int, speed_index: int = 0
+    block_index: np.ndarray, n_state: int, n_wheels: int, speed_index: int = 0,
+    speed_row_mass: float = 0.0, x_velocity_rows: np.ndarray | None = None,
+    gauss_jordan: bool = False,
 ) -> tuple:
     """Work arrays of the Jacobian blocks.
 
     ``block_index`` (n_blocks, width): the state indices of each block, padded with −1;
     ``speed_index``: the vehicle speed's index in the state (its column is kept, see
-    :func:`update_blocks`).
+    :func:`update_blocks`). ``speed_row_mass`` > 0 [kg] (the vehicle's mass; variable-speed
+    runs, block b the axle of wheels 2b, 2b + 1) keeps the speed's row too: the speed is then
+    implicit. Without it the speed is integrated explicitly, which is unstable where the
+    creep forces' dependence on the speed, Σ f11 / (V M), exceeds about 2 / dt (module-a:
+    below about 0.5 m/s at 0.5 ms): braking to a standstill needs it. ``x_velocity_rows``:
+    the state indices of every body's longitudinal velocity, whose rows hold −dV/dt (needed
+    with the speed row). ``gauss_jordan``: invert the blocks by Gauss-Jordan elimination
+    (the error-controlled methods, which re-factorise often) rather than LU and n solves.
     """
     block_index = np.ascontiguousarray(block_index, dtype=np.int64)
     n_blocks, width = block_index.shape
@@ -585,6 +758,21 @@ def allocate_blocks(
     for b in range(n_blocks):  # the padding comes last
         if np.any(block_index[b, block_size[b]:] >= 0):
             raise ValueError("Jacobian block indices must be padded with -1 at the end")
+    # position of each block's longitudinal velocity row (-1: none), and those rows outside
+    # every block (only with the speed row)
+    x_row = np.full(n_blocks, -1, dtype=np.int64)
+    explicit_x = np.zeros(0, dtype=np.int64)
+    if speed_row_mass > 0.0:
+        if x_velocity_rows is None:
+            raise ValueError("the speed row needs the longitudinal velocity rows")
+        rows = set(int(r) for r in x_velocity_rows)
+        inside = set()
+        for b in range(n_blocks):
+            for i in range(block_size[b]):
+                if int(block_index[b, i]) in rows:
+                    x_row[b] = i
+                    inside.add(int(block_index[b, i]))
+        explicit_x = np.array(sorted(rows - inside), dtype=np.int64)
     return (
         block_index,
         block_size,
@@ -599,7 +787,17 @@ def allocate_blocks(
         np.zeros((n_blocks, width, width)),
         np.zeros((n_blocks, width)),
         np.array([speed_index], dtype=np.int64),
-        np.zeros((n_blocks, width, width)),  # 13: raw Jacobian blocks
-        np.zeros((n_blocks, width)),  # 14: f(speed + step) − f in the block rows
-        np.ones(1),  # 15: that speed step
+        np.zeros((n_blocks, width)),  # 13: the speed's row over each block, scaled by γ dt
+        np.zeros((n_blocks, width)),  # 14: u_b = B_b⁻¹ c_b
+        np.ones(1),  # 15: the speed's Schur complement
+        np.array([1.0 if speed_row_mass > 0.0 else 0.0,
+                  1.0 / speed_row_mass if speed_row_mass > 0.0 else 0.0]),  # 16
+        x_row,  # 17
+        explicit_x,  # 18
+        np.zeros((n_blocks, width, width)),  # 19: raw Jacobian blocks
+        np.zeros((n_blocks, width)),  # 20: f(speed + step) − f in the block rows
+        np.array([1.0, 0.0]),  # 21: that speed step, and the speed's own change
+        np.zeros((n_blocks, width)),  # 22: the speed row's raw change of the forces
+        np.ones((n_blocks, width)),  # 23: 1 / the step of each column
+        np.array([1.0 if gauss_jordan else 0.0]),  # 24: invert by Gauss-Jordan
     )

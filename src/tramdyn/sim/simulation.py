@@ -24,7 +24,7 @@ from tramdyn.contact.geometry import ContactGeometry, GridSetup, TrackSetup, Whe
 from tramdyn.contact.hertz import combined_modulus
 from tramdyn.drive.dcs import AXLE_STATES, WHEEL_STATES, DriveLayout
 from tramdyn.errors import ComputationError, InputError
-from tramdyn.io import atomic_path
+from tramdyn.io import InterruptNotes, atomic_path
 from tramdyn.sim.integrate import (
     C_ACCEPTED,
     C_EDCS_REDOS,
@@ -44,21 +44,35 @@ from tramdyn.sim.integrate import (
     run_chunk,
 )
 from tramdyn.sim.integrate import METHODS as FIXED_METHODS
-from tramdyn.sim.rhs import N_DIAG, N_FRAME_COLUMNS, rest_velocities, rhs, work_array
+from tramdyn.sim.records import RecordBuffer
+from tramdyn.sim.rhs import (
+    N_DIAG,
+    N_FRAME_COLUMNS,
+    N_MOTOR_ENERGIES,
+    rest_velocities,
+    rhs,
+    work_array,
+)
 from tramdyn.track.irregularity import Irregularity
 from tramdyn.track.layout import TrackLayout
-from tramdyn.vehicle.model import AXLE_IRW, BODY_AXLE, DOF_PITCH, DOF_X, VehicleModel
+from tramdyn.vehicle.model import AXLE_IRW, BODY_AXLE, DOF_PITCH, DOF_X, DOF_Y, VehicleModel
 
 STATUS_TEXT = {
     1: "diverged (NaN or infinite state)",
     2: "derailment: a wheel left the tabulated lateral range (flange climb or wheel off the rail)",
     3: "derailment: Y/Q above the limit over the set distance",
     4: "diverged (the error-controlled step fell below solver.min_step)",
+    5: "internal error: the record buffer was too small for a chunk",
 }
 
 #: the error-controlled methods (tramdyn.sim.adaptive); the default comes first
 ADAPTIVE_METHODS = ("ros2-adaptive", "ros34pw2-adaptive")
 METHODS = ADAPTIVE_METHODS + FIXED_METHODS
+
+#: simulated seconds of records a streamed run holds before writing them (tram35 ``edcs`` at
+#: 200 Hz: 1000 records, 4 MB; a hard kill loses at most this much of the run)
+STREAM_WINDOW = 5.0
+
 
 INTEGRATOR_TEXT = {
     "ros34pw2-adaptive": (
@@ -183,10 +197,16 @@ class DriveSpec:
     wheel_torque: float = 0.0  #: constant driver torque on every wheel [N m], + traction
     program: object | None = None
     parameters: object | None = None
+    #: a :class:`tramdyn.drive.speed_profile.SpeedProfile`: the driver follows its limits and
+    #: stops (replaces ``wheel_torque`` and ``program``; implies variable speed)
+    speed_profile: object | None = None
 
     def __post_init__(self) -> None:
         if self.mode not in ("solid", "irw", "escs", "edcs"):
             raise InputError("drive.mode", self.mode, "solid, irw, escs or edcs")
+        if self.speed_profile is not None and (self.program is not None or self.wheel_torque):
+            raise InputError("drive.speed_profile", "given with a torque program",
+                             "the only driver")
 
     @property
     def motors(self) -> bool:
@@ -195,6 +215,8 @@ class DriveSpec:
     def torque_program(self):
         from tramdyn.drive.torque_program import TorqueProgram
 
+        if self.speed_profile is not None:  # its torque is set by the driver every step
+            return TorqueProgram("constant", base=0.0)
         if self.program is not None:
             return self.program
         if self.wheel_torque == 0.0:
@@ -300,6 +322,10 @@ class Simulation:
     config: dict = field(default_factory=dict)
     #: contact geometry; default: built from the vehicle's profiles and wheel-rail set-up
     geometry: ContactGeometry | None = None
+    #: the run ends (status ok) when the leading axle passes this track position [m]
+    end_position: float | None = None
+    #: the :class:`tramdyn.track.route.Route` run on, for the results (its profile, segments)
+    route: object | None = None
     #: adaptive method: a (rows, tramdyn.sim.adaptive.N_LOG) array that receives one row per
     #: attempted step (time, step, error norm, outcome, ...) while it has room; None: no log
     step_log: np.ndarray | None = field(default=None, repr=False)
@@ -334,13 +360,27 @@ class Simulation:
         n_wheels = 2 * vehicle.n_axles
         self.drive_layout = DriveLayout(n_wheels if self.drive.motors else 0,
                                         vehicle.n_axles if self.drive.motors else 0)
-        self.n_state = self.index_drive + self.drive_layout.size
+        # with motors, three energies of every motor after the drive states (rhs.E_*)
+        self.index_electrical = self.index_drive + self.drive_layout.size
+        n_motor_energies = N_MOTOR_ENERGIES * n_wheels if self.drive.motors else 0
+        self.n_state = self.index_electrical + n_motor_energies
+        profile = self.drive.speed_profile
+        if profile is not None:
+            self.variable_speed = True
+        # a speed-profile run: the step of its lowest speed limit (stops and starts are short)
+        step_speed = self.speed if profile is None else min(
+            max(self.speed, profile.lowest_limit), profile.lowest_limit
+        )
         if self.solver.adaptive:
             self.time_step = self.solver.time_step or FIRST_STEP
         else:
             self.time_step = self.solver.time_step or auto_time_step(
-                self.speed, self.solver.method
+                step_speed, self.solver.method
             )
+        axle_x = vehicle.body_x0[vehicle.axle_body]
+        # x of the leading and trailing axle from the vehicle reference (0 without axles)
+        self.front_axle_x = float(axle_x.max()) if axle_x.size else 0.0
+        self.rear_axle_x = float(axle_x.min()) if axle_x.size else 0.0
         self._args = self._arguments()
 
     # -- arrays for the numba core -----------------------------------------------------------
@@ -397,7 +437,14 @@ class Simulation:
         self.axle_wheels = np.arange(n_wheels, dtype=np.int64).reshape(na, 2)
         self.wheel_speed = np.zeros(n_wheels)
         self.torque_reference = np.zeros(n_wheels)
+        # what the driver and the electric shaft ask for, before the drive's limit: the EDCS
+        # watches its trailing-axle difference (paper 4.3.1)
+        self.torque_request = np.zeros(n_wheels)
         self.torque_motor = np.zeros(n_wheels)
+        # the right-hand side reads the driver torque from this array (the speed-profile
+        # driver writes its torque into it at every step)
+        self.program_array = drive.torque_program().array
+        self._driver = self._driver_arrays(drive_params)
         irregularity = self.irregularity
         return (
             vehicle.body_kind,
@@ -426,11 +473,12 @@ class Simulation:
             bool(drive.motors),
             int(self.index_drive),
             int(self.drive_layout.size),
+            int(self.index_electrical),
             drive_params,
             escs_params,
             self.axle_wheels,
             self.axle_authority,
-            drive.torque_program().array,
+            self.program_array,
             bool(self.variable_speed),
             np.array(vehicle.running_resistance, dtype=float),
             np.zeros((nb, N_FRAME_COLUMNS)),
@@ -440,8 +488,32 @@ class Simulation:
             work_array(),
             self.wheel_speed,
             self.torque_reference,
+            self.torque_request,
             self.torque_motor,
         )
+
+    def _driver_arrays(self, drive_params: np.ndarray) -> tuple:
+        """(parameters, limit s, limit speeds, stop s, dwells, initial state) of the
+        speed-profile driver; placeholders of the same types without one."""
+        from tramdyn.drive.speed_profile import N_PARAMS, N_STATE
+
+        profile = self.drive.speed_profile
+        if profile is None:
+            return (np.zeros(N_PARAMS), np.zeros(1), np.ones(1), np.zeros(0), np.zeros(0),
+                    np.zeros(N_STATE))
+        vehicle = self.vehicle
+        radius = float(vehicle.nominal_radius)
+        spin = 0.0
+        for a in range(vehicle.n_axles):
+            solid = vehicle.axle_spin[a, 0] == vehicle.axle_spin[a, 1]
+            spin += self.spin_inertia[a, 0] if solid else self.spin_inertia[a].sum()
+        mass = float(vehicle.body_mass.sum()) + spin / radius**2
+        torque_limit = float(self.drive.drive_parameters().motor.torque_limit.value)
+        arrays = profile.arrays(
+            mass, radius, 2 * vehicle.n_axles, self.front_axle_x, self.rear_axle_x,
+            torque_limit, tuple(vehicle.running_resistance),
+        )
+        return (*arrays, profile.initial_state(self.speed, self.start + self.front_axle_x))
 
     def evaluate(self, state: np.ndarray, t: float = 0.0) -> tuple[np.ndarray, np.ndarray, int]:
         """(dstate, per-wheel diagnostics, status) at one state: for tests and equilibrium."""
@@ -468,9 +540,17 @@ class Simulation:
 
             drive = state[self.index_drive :]
             speeds = np.full(2 * vehicle.n_axles, spin)
-            torque = driver_torque(0.0, self.start, self.drive.torque_program().array)
+            torque = driver_torque(0.0, self.start, self.program_array)
             steady_drive_state(drive, speeds, np.full(speeds.size, torque), self._drive_params)
             initialise_escs_state(drive, speeds, self.axle_wheels)
+            # the electrical-energy state starts at minus the magnetic energy (rhs.E_ELECTRICAL)
+            from tramdyn.drive.dcs import magnetic_energy
+
+            layout = self.drive_layout
+            n = layout.n_wheels
+            state[self.index_electrical : self.index_electrical + n] = -magnetic_energy(
+                drive[layout.currents_d], drive[layout.currents_q], self._drive_params
+            )
         return state
 
     def set_rest_velocities(self, state: np.ndarray) -> None:
@@ -633,6 +713,27 @@ class Simulation:
         # The contact tables are interpolated bilinearly, so the residual is smooth only down
         # to ~1e-5 g; 1e-3 g (about 10 N on an axle carrying 28 kN per wheel) starts the run
         # with no visible transient.
+        axle_lateral = {
+            6 * int(b) + DOF_Y: 0.0
+            for b in np.flatnonzero(vehicle.body_kind == BODY_AXLE)
+            if 6 * int(b) + DOF_Y not in fixed
+        }
+        if worst > 1e-3 and axle_lateral:
+            # On a conical tread an independently rotating axle has no gravitational lateral
+            # stiffness (its contact angles stay equal as it moves sideways), so statics leave
+            # its lateral position free and the solvers can stall on that neutral mode (tram35
+            # tare, IRW, the UNI 3332 1:20 tread, mu 0.2: 1.2e-3 g). The symmetric equilibrium,
+            # axles centred, is then solved, and accepted only if the held axles' own lateral
+            # accelerations are within the same 1e-3 g.
+            try:
+                state = self.equilibrium(fixed={**fixed, **axle_lateral})
+            except ComputationError:
+                pass
+            else:
+                dstate, _, _ = self.evaluate(state)
+                held = np.array([6 * nb + i for i in axle_lateral])
+                if float(np.max(np.abs(dstate[held]))) / 9.81 <= 1e-3:
+                    return state
         if worst > 1e-3:
             raise ComputationError(
                 f"static equilibrium not found (largest residual acceleration {worst:.2e} g): "
@@ -649,10 +750,36 @@ class Simulation:
         self,
         progress: Callable[[float, float], None] | None = None,
         initial_state: np.ndarray | None = None,
+        out: str | os.PathLike | None = None,
+        window: float = STREAM_WINDOW,
     ):
-        """Run from static equilibrium (or ``initial_state``); returns the results Dataset."""
-        if self.solver.adaptive:
-            return self._run_adaptive(progress, initial_state)
+        """Run from static equilibrium (or ``initial_state``); returns the results Dataset.
+
+        Without ``out`` every record is kept in memory and the Dataset built at the end. With
+        ``out`` (a NetCDF path) the results stream to that file while the run goes on
+        (:class:`tramdyn.sim.results.ResultsStream`): only ``window`` simulated seconds of
+        records (and the two chunks a re-check can rewind) are held, so memory does not grow
+        with the run's length; the Dataset returned then reads the finished file lazily (close
+        it when done). Both ways give the same file (tests/sim/test_streaming.py).
+        """
+        if out is not None and not window > 0.0:
+            raise InputError("window", window, "a positive number of simulated seconds")
+        streams: list = []  # the results stream, once made
+        # Ctrl-C and SIGTERM during the time stepping stop it between two chunks
+        interrupts = InterruptNotes()
+        try:
+            run = self._run_adaptive if self.solver.adaptive else self._run
+            return run(progress, initial_state, out, window, streams, interrupts)
+        except BaseException as error:  # a bug or an error while writing: keep the records
+            for stream in streams:
+                stream.abandon(f"{type(error).__name__}: {error}")
+            raise
+        finally:
+            interrupts.stop()
+
+    def _run(self, progress, initial_state, out, window, streams: list, interrupts):
+        """:meth:`run`; a results stream it makes is appended to ``streams``; Ctrl-C and
+        SIGTERM are noted in ``interrupts`` from the first step on."""
         dt = self.time_step
         record_every = max(1, int(round(1.0 / (self.solver.output_rate * dt))))
         n_steps = int(round(self.duration / dt))
@@ -665,6 +792,9 @@ class Simulation:
         blocks = allocate_blocks(
             self.jacobian_blocks() if rosenbrock else np.full((0, 1), -1),
             self.n_state, n_wheels, self.index_speed,
+            # variable speed: the speed implicit too (its row in W), else braking to rest fails
+            float(self.vehicle.body_mass.sum()) if self.variable_speed and rosenbrock else 0.0,
+            6 * self.vehicle.n_bodies + 6 * np.arange(self.vehicle.n_bodies),
         )
         a, c, m, stage_time, gamma = rosenbrock_tableau(
             self.solver.method if rosenbrock else "ros2"
@@ -674,13 +804,32 @@ class Simulation:
         jacobian = self._jacobian_state(refresh_every, n_wheels)
         counters = np.zeros(N_COUNTERS, dtype=np.int64)
         edcs_on = self.drive.mode == "edcs"
-        buffers = self._edcs_buffers(dt, n_bogies)
+        buffers = self._edcs_buffers(dt, n_bogies, n_steps if edcs_on else 0)
         edcs = (
             buffers.params, buffers.state, buffers.ring, buffers.event_time, buffers.event_bogie,
             buffers.event_kind, buffers.event_count, self._trailing_wheels(),
             self._axle_bogie_index(), self.axle_authority,
         )
         bogie_authority = np.full(n_bogies, 1.0 if self.drive.motors else 0.0)
+        # every shaft starts as the EDCS buffers do (on), also on a second run of this object
+        # (the authorities are arguments of the right-hand side: the equilibrium reads them)
+        self.axle_authority[:] = bogie_authority[self._axle_bogie_index()]
+        from tramdyn.drive.speed_profile import RECORDED, driver_torque_command
+        from tramdyn.drive.torque_program import A_BASE
+
+        driver_on = self.drive.speed_profile is not None
+        params, limit_s, limit_v, stop_s, stop_dwell, driver_start = self._driver
+        driver_state = driver_start.copy()
+        stop_times = np.full((stop_s.size, 2), np.nan)
+        driver = (
+            driver_on, int(self.index_s), int(self.index_speed), params, limit_s, limit_v,
+            stop_s, stop_dwell, driver_state, stop_times, self.program_array, np.zeros(1),
+            6 * self.vehicle.n_bodies,
+        )
+        recorded_driver = np.array(RECORDED, dtype=np.int64)
+        if driver_on:  # start with the torque that holds the start speed
+            self.program_array[A_BASE] = driver_torque_command(0.0, self.speed, params,
+                                                               driver_start.copy())
         safety = (
             float(self.solver.yq_limit), float(self.solver.yq_distance), np.zeros(n_wheels),
             int(self.index_speed),
@@ -692,25 +841,54 @@ class Simulation:
             method, 0.0, probe, dt, 1, 1, 0, 0, np.zeros(1), np.zeros((1, self.n_state)),
             np.zeros((1, n_wheels, N_DIAG)), np.zeros((1, n_bogies)), self._args,
             k1, k2, k3, k4, stage, diagnostics, False, edcs, self.wheel_speed,
-            self.torque_reference, bogie_authority.copy(),
+            self.torque_request, bogie_authority.copy(),
             (safety[0], safety[1], np.zeros(n_wheels), safety[3]),
             blocks, self._jacobian_state(refresh_every, n_wheels),
             tableau, np.zeros(N_COUNTERS, dtype=np.int64),
+            (False, *driver[1:8], driver_state.copy(), stop_times.copy(),
+             self.program_array.copy(), np.zeros(1), driver[12]),
+            np.zeros((1, recorded_driver.size)), recorded_driver,
         )
         self.evaluate(probe)
         compile_time = time.perf_counter() - compile_start
         setup_start = time.perf_counter()
         state = self.equilibrium() if initial_state is None else np.array(initial_state, float)
         setup_time = time.perf_counter() - setup_start
-        record_time = np.zeros(n_records)
-        record_state = np.zeros((n_records, self.n_state))
-        record_diag = np.zeros((n_records, n_wheels, N_DIAG))
-        record_authority = np.zeros((n_records, n_bogies))
+        chunk = max(1, int(round(self.solver.chunk / dt)))
+        chunk_records = chunk // record_every + 1  # the most one chunk can record
+        meta = {
+            "scenario": self.scenario,
+            "config": self.config,
+            "status": "running",
+            "wall_time_s": 0.0,
+            "compile_time_s": compile_time,
+            "setup_time_s": setup_time,
+            "n_steps": 0,
+            "time_step_s": dt,
+            "integrator": INTEGRATOR_TEXT[self.solver.method],
+            "output_rate_hz": 1.0 / (record_every * dt),
+            "speed": self.speed,
+        }
+        stream = None
+        if out is None:
+            rows = n_records
+        else:
+            from tramdyn.sim.results import ResultsStream
+
+            # the window, the previous chunk (a re-check may rewind it), this chunk and the
+            # final record; never more than the whole run
+            window_records = max(1, int(round(window / (record_every * dt))))
+            rows = min(n_records, window_records + 2 * chunk_records + 1)
+            stream = ResultsStream(out, self, meta, driver_on)
+            streams.append(stream)
+        records = RecordBuffer(
+            rows, self.n_state, n_wheels, N_DIAG, n_bogies, recorded_driver.size,
+            sink=None if stream is None else stream.append,
+        )
         t = 0.0
         steps_done = 0
-        record_index = 0
+        record_index = 0  # numbered over the run; its row in the buffers: records.row(index)
         status = 0
-        chunk = max(1, int(round(self.solver.chunk / dt)))
         # Re-check of a failed Rosenbrock-W stretch. A W older than the state can miss a
         # stiffness that has grown since (a braked independent wheel leaving creep saturation):
         # that mode then grows step by step and the run "derails" within some tens of steps
@@ -719,16 +897,21 @@ class Simulation:
         # integrator's state at the start of the chunk before is restored and those steps are
         # integrated again with W renewed at every step (the method's L-stability then holds),
         # up to a chunk past the failure. Only a failure inside such a re-check is reported.
-        mutable = [state, bogie_authority, safety[2]] + [
-            item for item in edcs if isinstance(item, np.ndarray)
-        ]
+        mutable = [state, bogie_authority, safety[2], driver_state, stop_times,
+                   self.program_array, driver[11]]
+        mutable += [item for item in edcs if isinstance(item, np.ndarray)]
         checkpoints: list[tuple] = []
         every_step = (1,) + tuple(jacobian[1:])  # the same arrays, W renewed at every step
         recheck_until = -1
         n_rechecks = 0
         wall_start = time.perf_counter()
         interrupted = False
+        run_end = "duration"
+        interrupts.start()
         while steps_done < n_steps:
+            if interrupts.requested:  # Ctrl-C or SIGTERM during the chunk before
+                interrupted = True
+                break
             rechecking = steps_done < recheck_until
             if rosenbrock and not rechecking:
                 checkpoints = [
@@ -739,16 +922,26 @@ class Simulation:
             if rechecking:
                 todo = min(todo, recheck_until - steps_done)
             try:
-                t, steps_done, record_index, status = run_chunk(
-                    method, t, state, dt, todo, record_every, steps_done, record_index, record_time,
-                    record_state, record_diag, record_authority, self._args, k1, k2, k3, k4, stage,
-                    diagnostics, edcs_on, edcs, self.wheel_speed, self.torque_reference,
-                    bogie_authority, safety, blocks, every_step if rechecking else jacobian,
-                    tableau, counters,
+                # streamed: room for this chunk's records, handing on those that no re-check
+                # can rewind any more (before the oldest checkpoint; all of them while
+                # re-checking, when none is kept)
+                settled = checkpoints[0][2] if checkpoints else record_index
+                # (the kernel records at most one sample per record_every steps, and never
+                # more than the run's n_records)
+                needed = min(todo // record_every + 1, n_records - record_index)
+                records.reserve(record_index, settled, needed)
+                t, steps_done, row, status = run_chunk(
+                    method, t, state, dt, todo, record_every, steps_done,
+                    records.row(record_index), records.time, records.state, records.diag,
+                    records.authority, self._args, k1, k2, k3, k4, stage, diagnostics, edcs_on,
+                    edcs, self.wheel_speed, self.torque_request, bogie_authority, safety,
+                    blocks, every_step if rechecking else jacobian, tableau, counters, driver,
+                    records.driver, recorded_driver,
                 )
+                record_index = records.base + row
                 if progress is not None:
                     progress(t, self.duration)
-            except KeyboardInterrupt:  # Ctrl-C or SIGTERM (the CLI turns it into this)
+            except KeyboardInterrupt:  # off the main thread, where signals are not noted
                 interrupted = True
                 break
             if status != 0 and rosenbrock and not rechecking and checkpoints:
@@ -764,28 +957,30 @@ class Simulation:
                 continue
             if status != 0:
                 break
+            if (self.end_position is not None
+                    and state[self.index_s] + self.front_axle_x >= self.end_position):
+                run_end = "route end"
+                break
             if rechecking and steps_done >= recheck_until:
                 jacobian[1][0] = jacobian[0]  # back to the usual interval from a fresh W
         if status == 0 and not interrupted and record_index < n_records:
             # the final state
             _, diag, status = self.evaluate(state, t)
-            record_time[record_index] = t
-            record_state[record_index] = state
-            record_diag[record_index] = diag
-            record_authority[record_index] = bogie_authority
+            records.reserve(record_index, record_index, 1)
+            row = records.row(record_index)
+            records.time[row] = t
+            records.state[row] = state
+            records.diag[row] = diag
+            records.authority[row] = bogie_authority
+            records.driver[row] = driver_state[recorded_driver]
             record_index += 1
         events = buffers.events() if edcs_on else []
         wall_time = time.perf_counter() - wall_start
         failure = "interrupted" if interrupted else STATUS_TEXT.get(status)
-        meta = {
-            "scenario": self.scenario,
-            "config": self.config,
+        meta.update({
             "status": "ok" if failure is None else f"failed: {failure} at t = {t:.3f} s",
             "wall_time_s": wall_time,
-            "compile_time_s": compile_time,
-            "setup_time_s": setup_time,
             "n_steps": steps_done,
-            "time_step_s": dt,
             "n_rhs": int(counters[C_RHS]),
             "n_jacobians": int(counters[C_JACOBIANS]),
             "n_singular_blocks": int(counters[C_FACTOR_FAILURES]),
@@ -794,17 +989,31 @@ class Simulation:
             "n_rejected": 0,
             "min_step_s": dt,
             "max_step_s": dt,
-            "integrator": INTEGRATOR_TEXT[self.solver.method],
-            "output_rate_hz": 1.0 / (record_every * dt),
-            "speed": self.speed,
-        }
+        })
         meta["events"] = events
+        if edcs_on:
+            meta["edcs_events_lost"] = buffers.lost
+            if buffers.lost:
+                import warnings
+
+                warnings.warn(
+                    f"EDCS events: {buffers.lost} switchings after the first "
+                    f"{len(events)} were not kept (buffer of tramdyn.drive.edcs.MAX_EVENTS)",
+                    RuntimeWarning, stacklevel=3,
+                )
+        meta["run_end"] = run_end if failure is None else "failed"
         # imported here: xarray takes about 0.4 s to import, which need not delay the first step
+        import xarray as xr
+
         from tramdyn.sim.results import build_dataset
 
+        if stream is not None:
+            records.flush(record_index, record_index)
+            path = stream.finish(meta, stop_times)
+            return xr.open_dataset(path)
+        held = records.held(record_index)
         return build_dataset(
-            self, record_time[:record_index], record_state[:record_index],
-            record_diag[:record_index], meta, record_authority[:record_index],
+            self, *held[:3], meta, held[3], driver=(held[4], stop_times) if driver_on else None,
         )
 
     def edcs_sample_time(self) -> float:
@@ -825,7 +1034,8 @@ class Simulation:
         (V enters every creepage); drive states: ``atol_drive`` times each one's scale (the
         base current for the currents, 1 pu for the current controllers' integral parts, the
         torque limit for the shaft integral, 1 rad/s for its filtered speed difference) and
-        ``rtol``; frictional energies: not in the norm (atol inf): they integrate the others.
+        ``rtol``; frictional and the motors' energies: not in the norm (atol inf): they
+        integrate the others.
         """
         from tramdyn.drive.dcs import AXLE_STATES, I_D, I_Q, WHEEL_STATES, Z_D, Z_Q
         from tramdyn.drive.escs import ESCS_FILTER, ESCS_INTEGRAL
@@ -847,8 +1057,10 @@ class Simulation:
             base_current = float(parameters.dcs.base_current.value)
             torque_limit = float(parameters.motor.torque_limit.value)
             layout = self.drive_layout
-            drive = slice(self.index_drive, self.n_state)
+            drive = slice(self.index_drive, self.index_electrical)
             rtol[drive] = solver.rtol
+            # the motors' energies: not in the norm (they integrate the other states)
+            atol[self.index_electrical : self.n_state] = np.inf
             for w in range(layout.n_wheels):
                 o = self.index_drive + WHEEL_STATES * w
                 atol[o + I_D] = atol[o + I_Q] = solver.atol_drive * base_current
@@ -900,10 +1112,14 @@ class Simulation:
         time_stops = np.unique(np.concatenate(times)) if times else np.zeros(0)
         return position_stops, time_stops[time_stops > 0.0]
 
-    def _run_adaptive(self, progress, initial_state):
-        """:meth:`run` with the error-controlled method (:mod:`tramdyn.sim.adaptive`)."""
+    def _run_adaptive(self, progress, initial_state, out, window, streams: list, interrupts):
+        """:meth:`_run` with the error-controlled method (:mod:`tramdyn.sim.adaptive`)."""
+        from tramdyn.drive.speed_profile import RECORDED, driver_torque_command
+        from tramdyn.drive.torque_program import A_BASE
         from tramdyn.sim.adaptive import (
+            A_DRIVER_NEXT,
             A_EDCS_STOP,
+            A_HELD_TIME,
             A_MAX_STEP,
             A_MIN_FREE_STEP,
             A_MIN_STEP,
@@ -913,6 +1129,7 @@ class Simulation:
             N_CONTROL,
             N_LOG,
             N_SETTINGS,
+            P_DRIVER_TIME,
             P_JACOBIAN_INTERVAL,
             P_MAX_STEP,
             P_MIN_STEP,
@@ -931,12 +1148,16 @@ class Simulation:
         if (n_records - 1) * interval < self.duration - 1e-9:
             n_records += 1  # the final state, after the last record instant
         sample_time = self.edcs_sample_time()
+        profile = self.drive.speed_profile
+        driver_on = profile is not None
+        driver_time = float(profile.sample_time) if driver_on else 1.0
         settings = np.zeros(N_SETTINGS)
         settings[P_MAX_STEP] = solver.max_step
         settings[P_MIN_STEP] = solver.min_step
         settings[P_JACOBIAN_INTERVAL] = solver.jacobian_interval
         settings[P_RECORD_INTERVAL] = interval
         settings[P_SAMPLE_TIME] = sample_time
+        settings[P_DRIVER_TIME] = driver_time
         for key, value in CONTROLLER.items():
             if key in CONTROLLER_SLOTS:
                 settings[CONTROLLER_SLOTS[key]] = value
@@ -944,13 +1165,25 @@ class Simulation:
         tableau = (a, c, m, e, stage_time, gamma, float(order), np.zeros((m.size, n)))
         tolerance = self.tolerance_arrays()
         position_stops, time_stops = self.discontinuities()
-        blocks = allocate_blocks(self.jacobian_blocks(), n, n_wheels, self.index_speed)
+        blocks = allocate_blocks(
+            self.jacobian_blocks(), n, n_wheels, self.index_speed,
+            # variable speed: the speed implicit too (its row in W), else braking to rest fails
+            float(self.vehicle.body_mass.sum()) if self.variable_speed else 0.0,
+            6 * self.vehicle.n_bodies + 6 * np.arange(self.vehicle.n_bodies),
+            gauss_jordan=True,
+        )
         edcs_on = self.drive.mode == "edcs"
         bogie_authority = np.full(n_bogies, 1.0 if self.drive.motors else 0.0)
+        # every shaft starts as the EDCS buffers do (on), also on a second run of this object
+        self.axle_authority[:] = bogie_authority[self._axle_bogie_index()]
+        params, limit_s, limit_v, stop_s, stop_dwell, driver_start = self._driver
+        recorded_driver = np.array(RECORDED, dtype=np.int64)
+        # the EDCS runs once per sample: that many updates bound its events
+        n_samples = int(np.ceil(self.duration / sample_time)) + 1
 
-        def fresh(t_end: float):
+        def fresh(t_end: float, on: bool):
             """Everything one run mutates, from t = 0 (the compile probe uses its own)."""
-            buffers = self._edcs_buffers(sample_time, n_bogies)
+            buffers = self._edcs_buffers(sample_time, n_bogies, n_samples if edcs_on else 0)
             edcs = (
                 buffers.params, buffers.state, buffers.ring, buffers.event_time,
                 buffers.event_bogie, buffers.event_kind, buffers.event_count,
@@ -968,6 +1201,8 @@ class Simulation:
             control[A_MIN_STEP] = control[A_MIN_FREE_STEP] = np.inf
             control[A_MAX_STEP] = 0.0
             control[A_EDCS_STOP] = -1.0
+            control[A_DRIVER_NEXT] = 0.0
+            control[A_HELD_TIME] = 0.0
             work = (
                 np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
                 np.zeros((n_wheels, N_DIAG)), np.zeros((n_wheels, N_DIAG)),
@@ -982,15 +1217,22 @@ class Simulation:
                 float(solver.yq_limit), float(solver.yq_distance), np.zeros(n_wheels),
                 int(self.index_speed),
             )
-            return buffers, edcs, sampling, control, work, stops, jacobian, safety
+            driver = (
+                on, int(self.index_s), int(self.index_speed), params, limit_s, limit_v,
+                stop_s, stop_dwell, driver_start.copy(), np.full((stop_s.size, 2), np.nan),
+                self.program_array if on else self.program_array.copy(), np.zeros(1),
+                6 * self.vehicle.n_bodies,
+            )
+            return buffers, edcs, sampling, control, work, stops, jacobian, safety, driver
 
-        def call(t, t_end, final, state, record_index, records, parts, counters):
-            _, edcs, sampling, control, work, stops, jacobian, safety = parts
+        def call(t, t_end, final, state, record_index, record_base, records, parts, counters):
+            _, edcs, sampling, control, work, stops, jacobian, safety, driver = parts
             return run_adaptive(
-                t, t_end, final, state, record_index, *records, self._args, work, edcs_on, edcs,
-                self.wheel_speed, self.torque_reference, bogie_authority, sampling, safety,
-                blocks, jacobian, tableau, tolerance, stops, control, settings, counters,
-                self.step_log, self._step_log_count,
+                t, t_end, final, state, record_index, record_base, n_records, *records,
+                recorded_driver, self._args, work, edcs_on, edcs, self.wheel_speed,
+                self.torque_request, bogie_authority, sampling, safety, blocks, jacobian,
+                tableau, tolerance, stops, control, settings, counters, self.step_log,
+                self._step_log_count, driver,
             )
 
         # compile (or load from numba's cache) first, apart from everything that is timed
@@ -1001,10 +1243,10 @@ class Simulation:
             self.step_log = np.zeros((0, N_LOG))
         self._step_log_count = np.zeros(1, dtype=np.int64)
         call(
-            0.0, 1e-6, True, probe, 0,
+            0.0, 1e-6, True, probe, 0, 0,
             (np.zeros(1), np.zeros((1, n)), np.zeros((1, n_wheels, N_DIAG)),
-             np.zeros((1, n_bogies))),
-            fresh(1e-6), np.zeros(N_COUNTERS, dtype=np.int64),
+             np.zeros((1, n_bogies)), np.zeros((1, recorded_driver.size))),
+            fresh(1e-6, False), np.zeros(N_COUNTERS, dtype=np.int64),
         )
         self.axle_authority[...] = saved_authority[0]
         bogie_authority[...] = saved_authority[1]
@@ -1013,58 +1255,106 @@ class Simulation:
         setup_start = time.perf_counter()
         state = self.equilibrium() if initial_state is None else np.array(initial_state, float)
         setup_time = time.perf_counter() - setup_start
-        records = (
-            np.zeros(n_records), np.zeros((n_records, n)), np.zeros((n_records, n_wheels, N_DIAG)),
-            np.zeros((n_records, n_bogies)),
+        parts = fresh(self.duration, driver_on)
+        buffers, control, driver = parts[0], parts[3], parts[8]
+        driver_state, stop_times = driver[8], driver[9]
+        if driver_on:  # start with the torque that holds the start speed
+            self.program_array[A_BASE] = driver_torque_command(0.0, self.speed, params,
+                                                               driver_start.copy())
+        meta = {
+            "scenario": self.scenario,
+            "config": self.config,
+            "status": "running",
+            "wall_time_s": 0.0,
+            "compile_time_s": compile_time,
+            "setup_time_s": setup_time,
+            "n_steps": 0,
+            "time_step_s": 0.0,
+            "integrator": INTEGRATOR_TEXT[solver.method],
+            "output_rate_hz": solver.output_rate,
+            "speed": self.speed,
+        }
+        # the most records one call can make: those up to a step (or a driver sample) past
+        # the chunk's end, and the final state
+        reach = solver.chunk + max(solver.max_step, driver_time if driver_on else 0.0)
+        chunk_records = int(np.ceil(reach / interval)) + 2
+        stream = None
+        if out is None:
+            rows = n_records
+        else:
+            from tramdyn.sim.results import ResultsStream
+
+            # the window, this chunk and the final record; never more than the whole run (no
+            # re-check rewinds an error-controlled run)
+            window_records = max(1, int(round(window / interval)))
+            rows = min(n_records, window_records + chunk_records + 1)
+            stream = ResultsStream(out, self, meta, driver_on)
+            streams.append(stream)
+        records = RecordBuffer(
+            rows, n, n_wheels, N_DIAG, n_bogies, recorded_driver.size,
+            sink=None if stream is None else stream.append,
         )
-        parts = fresh(self.duration)
-        buffers, control = parts[0], parts[3]
         self._step_log_count[0] = 0
         counters = np.zeros(N_COUNTERS, dtype=np.int64)
         t = 0.0
-        record_index = 0
+        record_index = 0  # numbered over the run; its row in the buffers: records.row(index)
         status = 0
         interrupted = False
+        run_end = "duration"
         wall_start = time.perf_counter()
+        interrupts.start()
         while t < self.duration - 1e-12:
+            if interrupts.requested:  # Ctrl-C or SIGTERM during the chunk before
+                interrupted = True
+                break
             # chunk ends are not stops (the steps run past them) except the last, the duration
             t_end = min(self.duration, t + solver.chunk)
             final = self.duration - t_end < 0.5 * solver.chunk
             if final:
                 t_end = self.duration
             try:
-                t, record_index, status = call(t, t_end, final, state, record_index, records,
-                                               parts, counters)
+                records.reserve(record_index, record_index,
+                                min(chunk_records, n_records - record_index))
+                t, record_index, status = call(
+                    t, t_end, final, state, record_index, records.base,
+                    (records.time, records.state, records.diag, records.authority,
+                     records.driver),
+                    parts, counters,
+                )
                 if progress is not None:
                     progress(t, self.duration)
-            except KeyboardInterrupt:  # Ctrl-C or SIGTERM (the CLI turns it into this)
+            except KeyboardInterrupt:  # off the main thread, where signals are not noted
                 interrupted = True
                 break
             if status != 0:
                 break
-        record_time, record_state, record_diag, record_authority = records
+            if (self.end_position is not None
+                    and state[self.index_s] + self.front_axle_x >= self.end_position):
+                run_end = "route end"
+                break
         if status == 0 and not interrupted and record_index < n_records:
             # the final state, after the last record instant
             _, diag, status = self.evaluate(state, t)
-            record_time[record_index] = t
-            record_state[record_index] = state
-            record_diag[record_index] = diag
-            record_authority[record_index] = bogie_authority
+            records.reserve(record_index, record_index, 1)
+            row = records.row(record_index)
+            records.time[row] = t
+            records.state[row] = state
+            records.diag[row] = diag
+            records.authority[row] = bogie_authority
+            records.driver[row] = driver_state[recorded_driver]
             record_index += 1
         events = buffers.events() if edcs_on else []
         wall_time = time.perf_counter() - wall_start
         failure = "interrupted" if interrupted else STATUS_TEXT.get(status)
         accepted = int(counters[C_ACCEPTED])
-        meta = {
-            "scenario": self.scenario,
-            "config": self.config,
+        moving_time = t - float(control[A_HELD_TIME])
+        meta.update({
             "status": "ok" if failure is None else f"failed: {failure} at t = {t:.3f} s",
             "wall_time_s": wall_time,
-            "compile_time_s": compile_time,
-            "setup_time_s": setup_time,
             "n_steps": accepted,
-            # the mean accepted step (the attribute's meaning for the fixed-step methods)
-            "time_step_s": t / accepted if accepted else 0.0,
+            # the mean accepted step (the attribute's meaning for the fixed-step methods),
+            # over the time not held standing at stops
+            "time_step_s": moving_time / accepted if accepted else 0.0,
             "n_rhs": int(counters[C_RHS]),
             "n_jacobians": int(counters[C_JACOBIANS]),
             "n_singular_blocks": int(counters[C_FACTOR_FAILURES]),
@@ -1086,16 +1376,32 @@ class Simulation:
             "atol_drive": solver.atol_drive,
             "max_step_setting_s": solver.max_step,
             "edcs_sample_time_s": sample_time,
-            "integrator": INTEGRATOR_TEXT[solver.method],
-            "output_rate_hz": solver.output_rate,
-            "speed": self.speed,
-        }
+        })
+        if driver_on:
+            meta["driver_sample_time_s"] = driver_time
         meta["events"] = events
+        if edcs_on:
+            meta["edcs_events_lost"] = buffers.lost
+            if buffers.lost:
+                import warnings
+
+                warnings.warn(
+                    f"EDCS events: {buffers.lost} switchings after the first "
+                    f"{len(events)} were not kept (buffer of tramdyn.drive.edcs.MAX_EVENTS)",
+                    RuntimeWarning, stacklevel=3,
+                )
+        meta["run_end"] = run_end if failure is None else "failed"
+        import xarray as xr
+
         from tramdyn.sim.results import build_dataset
 
+        if stream is not None:
+            records.flush(record_index, record_index)
+            path = stream.finish(meta, stop_times)
+            return xr.open_dataset(path)
+        held = records.held(record_index)
         return build_dataset(
-            self, record_time[:record_index], record_state[:record_index],
-            record_diag[:record_index], meta, record_authority[:record_index],
+            self, *held[:3], meta, held[3], driver=(held[4], stop_times) if driver_on else None,
         )
 
     def _jacobian_state(self, refresh_every: int, n_wheels: int) -> tuple:
@@ -1148,8 +1454,14 @@ class Simulation:
             rows.append((2 * trailing, 2 * trailing + 1))
         return np.array(rows, dtype=np.int64)
 
-    def _edcs_buffers(self, dt: float, n_bogies: int):
-        from tramdyn.drive.edcs import EdcsBuffers, edcs_parameter_array
+    def _edcs_buffers(self, dt: float, n_bogies: int, n_steps: int):
+        """The EDCS buffers of a run of ``n_steps`` steps: room for every event it can have
+        (one update per step; up to MAX_EVENTS, past which the run reports the loss)."""
+        from tramdyn.drive import edcs as edcs_module
 
-        params = self._edcs_params if self._edcs_params is not None else edcs_parameter_array(dt)
-        return EdcsBuffers.allocate(params, n_bogies, active=True)
+        params = (self._edcs_params if self._edcs_params is not None
+                  else edcs_module.edcs_parameter_array(dt))
+        capacity = min(edcs_module.event_capacity(params, n_bogies, n_steps),
+                       edcs_module.MAX_EVENTS)
+        return edcs_module.EdcsBuffers.allocate(params, n_bogies, max(capacity, 1),
+                                                active=True)
