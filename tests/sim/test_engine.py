@@ -69,7 +69,20 @@ def test_equilibrium_under_a_driver_torque(load, torque, speed):
     np.testing.assert_allclose(diagnostics[:, 6], -diagnostics[:, 8], rtol=1e-3, atol=1.0)
 
 
-def test_left_and_right_curves_mirror_each_other():
+@pytest.mark.parametrize(
+    ("method", "force_tolerance", "displacement_tolerance"),
+    [
+        # the model's symmetry: the same fixed steps on both sides, equal to round-off
+        ("ros2", 1e-3, 1e-7),
+        # the error-controlled default: round-off tips the step controller differently on the
+        # two sides (3798 against 3781 steps), so the runs are two approximations of the flange
+        # impact at 0.9 s, each within the tolerance: forces measured within 0.55 % of their
+        # peak there, 1e-3 elsewhere; displacements within 1.1e-7 m
+        ("ros2-adaptive", 1e-2, 1e-6),
+    ],
+)
+def test_left_and_right_curves_mirror_each_other(method, force_tolerance,
+                                                 displacement_tolerance):
     runs = {}
     for direction in ("left", "right"):
         sim = simulation(
@@ -78,6 +91,7 @@ def test_left_and_right_curves_mirror_each_other():
             "drive.mode=solid",
             "duration=3.0",
             f"track.curve.direction={direction}",
+            f"solver.method={method}",
         )
         runs[direction] = sim.run()
     left, right = runs["left"], runs["right"]
@@ -87,14 +101,14 @@ def test_left_and_right_curves_mirror_each_other():
             fy_l = left["lateral_force"].sel(wheel=a).values
             fy_r = right["lateral_force"].sel(wheel=b).values
             scale = np.abs(fy_l).max()
-            assert np.abs(fy_l + fy_r).max() < 1e-3 * scale
+            assert np.abs(fy_l + fy_r).max() < force_tolerance * scale
             fx_l = left["longitudinal_force"].sel(wheel=a).values
             fx_r = right["longitudinal_force"].sel(wheel=b).values
-            assert np.abs(fx_l - fx_r).max() < 1e-3 * max(np.abs(fx_l).max(), 1.0)
+            assert np.abs(fx_l - fx_r).max() < force_tolerance * max(np.abs(fx_l).max(), 1.0)
     np.testing.assert_allclose(
         left["axle_lateral_displacement"].values,
         -right["axle_lateral_displacement"].values,
-        atol=1e-7,
+        atol=displacement_tolerance,
     )
     assert bogie_energy(left) == pytest.approx(bogie_energy(right), rel=1e-4)
 

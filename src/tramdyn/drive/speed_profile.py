@@ -382,10 +382,12 @@ class SpeedProfile:
     stops: tuple[tuple[float, float], ...] = field(default_factory=tuple)
     bandwidth: float = 1.0
     #: [s] the driver's sample period with the error-controlled integrator (fixed steps: every
-    #: step). Assumption: 1 ms, a traction control unit's outer (speed) loop period of the
-    #: order of milliseconds; it divides every output interval of up to 1 kHz, so the recorded
-    #: command is sampled evenly, and the speed loop (1 rad/s) and the jerk limit are far slower
-    sample_time: float = 1e-3
+    #: step). Assumption: 0.5 ms, the fixed step the engine ran the driver at before (0.42-0.5
+    #: ms on the line preset), so that its discrete decisions keep that resolution: at 1 ms the
+    #: release of the braking command at a stop ended with 0.036 m/s^2 left (0.03 at 0.5 ms,
+    #: tests/drive/test_speed_profile_engine.py); it divides every output interval up to 2 kHz,
+    #: so the recorded command is sampled evenly
+    sample_time: float = 5e-4
 
     @classmethod
     def from_spec(cls, spec: Any) -> SpeedProfile:

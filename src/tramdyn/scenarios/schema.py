@@ -152,7 +152,7 @@ class SpeedProfileSpec(_Model):
     stops: Any = Field(default_factory=list)
     bandwidth: float = Field(1.0, gt=0.0, le=20.0, description="speed controller's closed-loop "
                              "bandwidth [rad/s]")
-    sample_time: float = Field(1e-3, ge=1e-5, le=0.05, description="driver's sample period "
+    sample_time: float = Field(5e-4, ge=1e-5, le=0.05, description="driver's sample period "
                                "with the error-controlled integrator [s] (fixed steps: every "
                                "step)")
 

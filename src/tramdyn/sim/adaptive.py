@@ -741,27 +741,29 @@ def run_adaptive(
         _copy(torque_request, torque_now)
         _copy(wheel_speed, speed_now)
         # -- records in (t, t_new]: dense output (the authority is the step's) ---------------
+        # (a record instant at t_new itself is taken once the step is accepted, after the
+        # EDCS and the driver have sampled there: as the fixed-step engine records a step's
+        # start after its controllers' updates)
         records_before = record_index
         span = t_new - t
+        record_at_end = False
         while record_index < n_records:
             t_record = record_index * interval
             if t_record > t_new + 1e-12:
                 break
+            if t_record >= t_new - 1e-12 or span <= 0.0:
+                record_at_end = True
+                break
             row = record_index - record_base
             if row >= n_rows:
                 return t, record_index, STATUS_RECORDS_FULL
-            if t_record >= t_new - 1e-12 or span <= 0.0:
-                _record(row, t_new, y_new, diag_next, bogie_authority, record_time,
-                        record_state, record_diag, record_authority, record_driver,
-                        driver_state, recorded_driver)
-            else:
-                theta = min(1.0, max(0.0, (t_record - t) / span))
-                _interpolate(theta, span, state, k1, y_new, k_next, stage)
-                rhs(t_record, stage, k_stage, *args, diag_stage)
-                counters[C_RHS] += 1
-                _record(row, t_record, stage, diag_stage, bogie_authority, record_time,
-                        record_state, record_diag, record_authority, record_driver,
-                        driver_state, recorded_driver)
+            theta = min(1.0, max(0.0, (t_record - t) / span))
+            _interpolate(theta, span, state, k1, y_new, k_next, stage)
+            rhs(t_record, stage, k_stage, *args, diag_stage)
+            counters[C_RHS] += 1
+            _record(row, t_record, stage, diag_stage, bogie_authority, record_time,
+                    record_state, record_diag, record_authority, record_driver,
+                    driver_state, recorded_driver)
             record_index += 1
         moved = False
         if edcs_on and sampling[1][0] * sample_time <= t_new + TIME_EPS:
@@ -790,6 +792,14 @@ def run_adaptive(
             counters[C_RHS] += 1
             _copy(torque_request, torque_now)
             _copy(wheel_speed, speed_now)
+        if record_at_end:
+            row = record_index - record_base
+            if row >= n_rows:
+                return t, record_index, STATUS_RECORDS_FULL
+            _record(row, t, state, diagnostics, bogie_authority, record_time, record_state,
+                    record_diag, record_authority, record_driver, driver_state,
+                    recorded_driver)
+            record_index += 1
         _copy(torque_now, torque_prev)
         _copy(speed_now, speed_prev)
         _pass_stops(t, state, stops)
