@@ -207,3 +207,53 @@ def test_a_run_whose_step_collapses_stops_failed_and_keeps_its_samples():
     data = sim.run()
     assert data.attrs["status"].startswith("failed: diverged (the error-controlled step")
     assert data.sizes["time"] >= 1
+
+
+STOP_RUN = (
+    "vehicle.name=module-a", "drive.mode=irw", "track.irregularity.level=none", "speed=5.0",
+    "track.route=[{tangent: 120}]", "duration=14",
+    "drive.speed_profile={limits: [[0, 5.0]], acceleration: 0.9, deceleration: 0.9, "
+    "jerk: 1.0, stops: [[40, 1.0]]}",
+)
+
+
+@pytest.mark.slow
+def test_the_speed_profile_driver_samples_on_its_grid_and_stops_as_with_the_fixed_step():
+    """The speed-profile driver with error-controlled steps: a sampled controller every
+    speed_profile.sample_time (0.5 ms) on which the steps end, with the stop (arrival,
+    departure, position) of the fixed 0.5 ms ros2 run, its samples a step apart at most."""
+    runs = {}
+    for method in ("ros2-adaptive", "ros2"):
+        sim = build_simulation(load_scenario("line", [*STOP_RUN, f"solver.method={method}"]))
+        if method == "ros2-adaptive":
+            sim.step_log = np.zeros((400000, N_LOG))
+        runs[method] = (sim, sim.run())
+    sim, data = runs["ros2-adaptive"]
+    _, fixed = runs["ros2"]
+    assert data.attrs["status"] == fixed.attrs["status"] == "ok"
+    sample = data.attrs["driver_sample_time_s"]
+    assert sample == pytest.approx(0.5e-3)
+    log = sim.step_log[: sim._step_log_count[0]]
+    assert sim._step_log_count[0] < sim.step_log.shape[0]
+    accepted = log[log[:, L_OUTCOME] == 0.0]
+    ends = accepted[:, L_TIME] + accepted[:, L_STEP]
+    # every sample instant while moving is the end of a step (none is stepped over)
+    arrival, departure = (float(data[name].values[0])
+                          for name in ("stop_arrival_time", "stop_departure_time"))
+    assert 10.0 < arrival < departure < 13.0  # the stop is reached (11.2 s) and left
+    grid = np.arange(1, int(round(14.0 / sample))) * sample
+    moving = grid[(grid < arrival - 0.1) | (grid > departure + 0.1)]
+    nearest = np.abs(ends[np.searchsorted(ends, moving).clip(0, ends.size - 1)] - moving)
+    assert nearest.max() < 1e-9
+    # the stop as with the fixed step
+    for name in ("stop_arrival_time", "stop_departure_time"):
+        assert float(data[name].values[0]) == pytest.approx(float(fixed[name].values[0]),
+                                                           abs=0.01)
+    assert departure - arrival == pytest.approx(1.0, abs=2 * sample)
+    front = (data["vehicle_position"].values + sim.front_axle_x)
+    standing = (data["time"].values > arrival) & (data["time"].values < departure)
+    fixed_front = fixed["vehicle_position"].values + sim.front_axle_x
+    assert np.ptp(front[standing]) == 0.0  # the state is held while standing
+    assert front[standing][0] == pytest.approx(
+        fixed_front[(fixed["time"].values > arrival) & (fixed["time"].values < departure)][0],
+        abs=0.01)
