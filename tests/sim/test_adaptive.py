@@ -131,7 +131,8 @@ def curve_entry_reference():
 @pytest.mark.parametrize("method", ["ros2-adaptive", "ros34pw2-adaptive"])
 def test_tighter_tolerances_give_proportionally_smaller_errors(method, curve_entry_reference):
     """Ten times tighter tolerances: about ten times smaller frictional-energy error against
-    the tight rk4 run (measured 9.2 for ros2, 14 for ros34pw2), and more steps."""
+    the tight rk4 run (measured 5.5 for ros2, 5.3 for ros34pw2; 9.2 and 14 on the model
+    before issue 16's data), and more steps."""
     reference = bogie_energy(curve_entry_reference)["B1"]
     errors, steps = [], []
     for factor in (1.0, 0.1):

@@ -189,11 +189,13 @@ def test_paper_section_2_tangent_irw_dissipates_more(tangent_ensemble):
     judged on an ensemble of 10 irregularity seeds with the reproduction's statistics
     (:mod:`tramdyn.analysis.ensemble`; one seed decides nothing: B1's E_IRW / E_solid is
     0.33-4.6 over seeds 1-10, 0.42 on seed 1). Measured on the issue-16 data (UNI 3332 wheel,
-    Milan gauge, end modules, ky 6 MN/m): ratio of the mean energies 1.99, bootstrap 90 %
-    interval 1.11-2.86 (issue-15 data: 1.49, 1.02-2.08); share of time with a B1 wheel above
-    3 kN of lateral force, IRW / solid, ratio of the means 3.6 (1.5-6.0), the IRW share the
-    larger on 6 seeds of 10: the IRW bogie reaches the flanges in long bouts on some tracks and
-    hardly at all on others, the solid axles a little on every track."""
+    Milan gauge, end modules, ky 6 MN/m) with the error-controlled default: ratio of the mean
+    energies 1.99, bootstrap 90 % interval 1.11-2.86 (rk4 at 1/6 ms, the reproduction's former
+    tangent integrator, gave the same 1.99, 1.11-2.86; issue-15 data: 1.49, 1.02-2.08); share of
+    time with a B1 wheel above 3 kN of lateral force, IRW / solid, ratio of the means 3.5
+    (1.5-5.9; rk4 1/6 ms: 3.6, 1.5-6.0), the IRW share the larger on 6 seeds of 10: the IRW
+    bogie reaches the flanges in long bouts on some tracks and hardly at all on others, the
+    solid axles a little on every track."""
     from tramdyn.analysis.ensemble import ensemble_ratio
 
     energy, flange_time, seeds = tangent_ensemble
