@@ -115,7 +115,9 @@ class SolverSpec:
     #: seeds 1-3; docs/performance.md): the body velocities' atol is the one that matters (at
     #: 3e-4 m/s seed 2's B1 energy is +3.2 %, at 1e-4 +0.14 %, the axles' vertical velocities
     #: then setting the step); spins and drive states at 1e-3 changed no result by more than
-    #: 0.1 % and saved 8 % of the steps on tram35 ``edcs``
+    #: 0.1 % and saved 8 % of the steps on tram35 ``edcs`` (the scan was made on the model
+    #: before issue 16's data; on today's, the same setting gives 0.02 %, 1.9 % and 0.24 %
+    #: against the three targets)
     rtol: float = 3e-3
     atol_positions: float = 3e-6  #: body coordinates and vehicle position [m, rad]
     #: body velocities and vehicle speed [m/s, rad/s]: 1e-4 m/s is a creepage of 1e-5 at
