@@ -59,6 +59,13 @@ linearly between the step's ends, in time order, and its authority holds until t
 authority (an instant switch, or the first sample of a ramp that started inside the step), the
 EDCS is restored to the step's start and the step redone to end on that sample
 (``C_EDCS_REDOS``).
+
+Driver. The speed-profile driver (:mod:`tramdyn.drive.speed_profile`) is a sampled controller
+too, every ``speed_profile.sample_time`` (0.5 ms): its torque is held between samples, so every
+sample is a stop (steps end on it), and the driver runs at the step's end on that state, as the
+fixed-step engine runs it at a step's start. While it stands at a stop the state is held (its
+velocities set to zero once), from sample to sample, with the records and EDCS samples of that
+state. A record at a step's end is taken after the EDCS and the driver have sampled there.
 """
 
 from __future__ import annotations
