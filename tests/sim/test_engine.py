@@ -69,7 +69,20 @@ def test_equilibrium_under_a_driver_torque(load, torque, speed):
     np.testing.assert_allclose(diagnostics[:, 6], -diagnostics[:, 8], rtol=1e-3, atol=1.0)
 
 
-def test_left_and_right_curves_mirror_each_other():
+@pytest.mark.parametrize(
+    ("method", "force_tolerance", "displacement_tolerance"),
+    [
+        # the model's symmetry: the same fixed steps on both sides, equal to round-off
+        ("ros2", 1e-3, 1e-7),
+        # the error-controlled default: round-off tips the step controller differently on the
+        # two sides (3798 against 3781 steps), so the runs are two approximations of the flange
+        # impact at 0.9 s, each within the tolerance: forces measured within 0.55 % of their
+        # peak there, 1e-3 elsewhere; displacements within 1.1e-7 m
+        ("ros2-adaptive", 1e-2, 1e-6),
+    ],
+)
+def test_left_and_right_curves_mirror_each_other(method, force_tolerance,
+                                                 displacement_tolerance):
     runs = {}
     for direction in ("left", "right"):
         sim = simulation(
@@ -78,6 +91,7 @@ def test_left_and_right_curves_mirror_each_other():
             "drive.mode=solid",
             "duration=3.0",
             f"track.curve.direction={direction}",
+            f"solver.method={method}",
         )
         runs[direction] = sim.run()
     left, right = runs["left"], runs["right"]
@@ -87,14 +101,14 @@ def test_left_and_right_curves_mirror_each_other():
             fy_l = left["lateral_force"].sel(wheel=a).values
             fy_r = right["lateral_force"].sel(wheel=b).values
             scale = np.abs(fy_l).max()
-            assert np.abs(fy_l + fy_r).max() < 1e-3 * scale
+            assert np.abs(fy_l + fy_r).max() < force_tolerance * scale
             fx_l = left["longitudinal_force"].sel(wheel=a).values
             fx_r = right["longitudinal_force"].sel(wheel=b).values
-            assert np.abs(fx_l - fx_r).max() < 1e-3 * max(np.abs(fx_l).max(), 1.0)
+            assert np.abs(fx_l - fx_r).max() < force_tolerance * max(np.abs(fx_l).max(), 1.0)
     np.testing.assert_allclose(
         left["axle_lateral_displacement"].values,
         -right["axle_lateral_displacement"].values,
-        atol=1e-7,
+        atol=displacement_tolerance,
     )
     assert bogie_energy(left) == pytest.approx(bogie_energy(right), rel=1e-4)
 
@@ -150,9 +164,8 @@ def test_paper_section_2_curve_longitudinal_forces():
 def tangent_ensemble():
     """B1's frictional energy and share of time with a wheel above 3 kN of lateral force, solid
     and IRW, on the tangent preset (40 km/h, ERRI high) for irregularity seeds 1-10, at the
-    reproduction's converged step (``TANGENT_SOLVER``)."""
+    default (error-controlled) integrator, as the reproduction runs them."""
     from tramdyn.analysis.ensemble import DEFAULT_SEEDS
-    from tramdyn.analysis.reproduce import TANGENT_SOLVER
 
     seeds = range(1, DEFAULT_SEEDS + 1)
     energy = {"solid": [], "irw": []}
@@ -160,7 +173,7 @@ def tangent_ensemble():
     for seed in seeds:
         for mode in ("solid", "irw"):
             data = simulation(
-                "tangent", f"drive.mode={mode}", f"track.irregularity.seed={seed}", *TANGENT_SOLVER
+                "tangent", f"drive.mode={mode}", f"track.irregularity.seed={seed}"
             ).run()
             assert data.attrs["status"] == "ok"
             energy[mode].append(bogie_energy(data))
@@ -176,11 +189,13 @@ def test_paper_section_2_tangent_irw_dissipates_more(tangent_ensemble):
     judged on an ensemble of 10 irregularity seeds with the reproduction's statistics
     (:mod:`tramdyn.analysis.ensemble`; one seed decides nothing: B1's E_IRW / E_solid is
     0.33-4.6 over seeds 1-10, 0.42 on seed 1). Measured on the issue-16 data (UNI 3332 wheel,
-    Milan gauge, end modules, ky 6 MN/m): ratio of the mean energies 1.99, bootstrap 90 %
-    interval 1.11-2.86 (issue-15 data: 1.49, 1.02-2.08); share of time with a B1 wheel above
-    3 kN of lateral force, IRW / solid, ratio of the means 3.6 (1.5-6.0), the IRW share the
-    larger on 6 seeds of 10: the IRW bogie reaches the flanges in long bouts on some tracks and
-    hardly at all on others, the solid axles a little on every track."""
+    Milan gauge, end modules, ky 6 MN/m) with the error-controlled default: ratio of the mean
+    energies 1.99, bootstrap 90 % interval 1.11-2.86 (rk4 at 1/6 ms, the reproduction's former
+    tangent integrator, gave the same 1.99, 1.11-2.86; issue-15 data: 1.49, 1.02-2.08); share of
+    time with a B1 wheel above 3 kN of lateral force, IRW / solid, ratio of the means 3.5
+    (1.5-5.9; rk4 1/6 ms: 3.6, 1.5-6.0), the IRW share the larger on 6 seeds of 10: the IRW
+    bogie reaches the flanges in long bouts on some tracks and hardly at all on others, the
+    solid axles a little on every track."""
     from tramdyn.analysis.ensemble import ensemble_ratio
 
     energy, flange_time, seeds = tangent_ensemble
@@ -226,10 +241,14 @@ def test_a_failed_stretch_is_rechecked_not_reported(monkeypatch):
     blows up since issue 15 changed its dynamics (moving-frame terms, the wheels in the axle's
     roll and yaw inertia, contact damping); so a failure is
     injected here: one chunk reports a derailment after its steps. The re-checked run completes,
-    counts one re-check, and agrees with the run that never failed."""
+    counts one re-check, and agrees with the run that never failed. (The re-check belongs to
+    the fixed-step Rosenbrock path; the error-controlled methods reject and shrink instead.)"""
     import tramdyn.sim.simulation as simulation_module
 
-    overrides = ("vehicle.name=module-a", "track.irregularity.level=none", "duration=1.5")
+    overrides = (
+        "vehicle.name=module-a", "track.irregularity.level=none", "duration=1.5",
+        "solver.method=ros2",
+    )
     clean = simulation("edcs", *overrides).run()
     real_run_chunk = simulation_module.run_chunk
     calls = {"n": 0}
@@ -252,7 +271,8 @@ def test_a_failed_stretch_is_rechecked_not_reported(monkeypatch):
 
 
 def test_the_stale_jacobian_start_state_runs_as_rk4(tmp_path):
-    """The start state that once blew up ros2 (see the data file) runs, and agrees with rk4.
+    """The start state that once blew up ros2 (see the data file) runs, fixed-step and
+    error-controlled, and agrees with rk4.
 
     The state was recorded on the tram wheel of that time (tread 1:40, root R14); on today's
     wheel (1:20, R10) it is not a state of the vehicle any more (the wheels start up to 0.1 mm
@@ -272,7 +292,7 @@ def test_the_stale_jacobian_start_state_runs_as_rk4(tmp_path):
         "speed=8.944", "duration=4", "vehicle.load=full", "drive.driver_torque=-863.1",
     )
     runs = {}
-    for method in ("ros2", "rk4"):
+    for method in ("ros2", "ros2-adaptive", "rk4"):
         base = simulation("edcs", *overrides, f"solver.method={method}")
         tree = vehicle_tree("tram35")
         tree["profiles"]["wheel"] = str(wheel_file)
@@ -283,3 +303,6 @@ def test_the_stale_jacobian_start_state_runs_as_rk4(tmp_path):
     assert runs["rk4"].attrs["n_rechecks"] == 0
     for bogie, energy in results.bogie_energy(runs["rk4"]).items():
         assert results.bogie_energy(runs["ros2"])[bogie] == pytest.approx(energy, rel=0.01)
+        assert results.bogie_energy(runs["ros2-adaptive"])[bogie] == pytest.approx(
+            energy, rel=0.01
+        )

@@ -53,7 +53,6 @@ from tramdyn.analysis.runs import (  # noqa: F401  (re-exported: the reproductio
     STEADY_DURATION,
     STEADY_RADII,
     STEADY_WINDOW,
-    TANGENT_SOLVER,
     RunSpec,
     steady_run_name,
 )

@@ -67,19 +67,11 @@ def _steady_runs() -> list[RunSpec]:
     return runs
 
 
-#: The tangent runs' integrator. The frictional energy of B1 on irregular tangent track is not
-#: converged at the default ros2 0.5 ms on every seed: with the damped contact (issue 15) seed 1
-#: agrees with rk4 (IRW 191.5 J either way), but seed 2's IRW gives 257.8 J against 216.9 J at
-#: rk4 1/6 ms and 217.1 J at rk4 1/12 ms (+19 %), seed 3's 190.0 against 202.2 / 202.3 J (-6 %);
-#: solid axles are within 0.5-0.7 %. rk4 at 1/6 ms is within 0.1 % of 1/12 ms on seeds 2-3
-#: (docs/reproduce.md), at about 4 s per run against 1 s.
-TANGENT_SOLVER = ("solver.method=rk4", "solver.time_step=0.000166666666667")
-
 RUNS: dict[str, RunSpec] = {
     run.name: run
     for run in [
-        *(RunSpec(f"tangent-{m}", "tangent", (f"drive.mode={m}", *TANGENT_SOLVER))
-          for m in MODES),
+        # the tangent runs at the default (error-controlled) integrator: issue 19 (docs/reproduce.md)
+        *(RunSpec(f"tangent-{m}", "tangent", (f"drive.mode={m}",)) for m in MODES),
         *(RunSpec(f"curve-{m}", "curve", (f"drive.mode={m}",)) for m in MODES),
         *_steady_runs(),
         RunSpec("entrance", "entrance"),

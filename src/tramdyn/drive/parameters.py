@@ -156,6 +156,8 @@ class Edcs(Node):
     criterion: choice(CRITERIA)
     tangent_window: TimePositive
     tangent_time: TimeNotNegative
+    #: period of the logic with the error-controlled integrator [s] (fixed steps: every step)
+    sample_time: TimePositive
 
 
 class Design(Node):

@@ -381,6 +381,13 @@ class SpeedProfile:
     jerk: float = 1.0
     stops: tuple[tuple[float, float], ...] = field(default_factory=tuple)
     bandwidth: float = 1.0
+    #: [s] the driver's sample period with the error-controlled integrator (fixed steps: every
+    #: step). Assumption: 0.5 ms, the fixed step the engine ran the driver at before (0.42-0.5
+    #: ms on the line preset), so that its discrete decisions keep that resolution: at 1 ms the
+    #: release of the braking command at a stop ended with 0.036 m/s^2 left (0.03 at 0.5 ms,
+    #: tests/drive/test_speed_profile_engine.py); it divides every output interval up to 2 kHz,
+    #: so the recorded command is sampled evenly
+    sample_time: float = 5e-4
 
     @classmethod
     def from_spec(cls, spec: Any) -> SpeedProfile:
@@ -389,7 +396,7 @@ class SpeedProfile:
         limits = check_limits(data["limits"])
         stops = check_stops(data.get("stops", []))
         values = {}
-        for name in ("acceleration", "deceleration", "jerk", "bandwidth"):
+        for name in ("acceleration", "deceleration", "jerk", "bandwidth", "sample_time"):
             if name in data:
                 number = data[name]
                 if isinstance(number, bool) or not isinstance(number, int | float) or not (

@@ -291,6 +291,14 @@ edcs:
       before the shaft comes on; delay after the exit 2.8-3.2 s (2.5 s after a transition), inside the issue-18 band:
       on within 3.5 s after the exit, and off through the tangents between reverse curves of
       the envelope (20 m at 7.07 m/s: 2.83 s) (docs/drive.md)
+  sample_time:
+    value: 0.0005
+    unit: "s"
+    source: >-
+      assumption: the paper gives no sample period of the logic; 0.5 ms (2 kHz) is the fixed
+      step at which the engine ran it before the error-controlled integrator (issue 19), so the
+      switching instants keep that resolution. Used with adaptive steps only: the fixed-step
+      methods run the logic at every step, as before
 
 design:
   wheel_radius:

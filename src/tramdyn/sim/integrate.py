@@ -1,4 +1,6 @@
-"""Time stepping in numba: a linearly implicit Rosenbrock-W method (default) or classical RK4.
+"""Time stepping in numba with a fixed step: a linearly implicit Rosenbrock-W method or
+classical RK4, and the Jacobian blocks and their factorisation that the error-controlled
+methods of :mod:`tramdyn.sim.adaptive` (the default) share.
 
 Why a Rosenbrock-W method. The Jacobian spectrum of the coupled model (``bench/stiffness.py``)
 has its fast part on the axles and their drives only: the creep damping of each axle's lateral,
@@ -34,7 +36,9 @@ stiffly; without it ROS2 lost an order where the speed changes). The rest of the
 by the same formulas (Heun's method for those components).
 
 One ROS2 step costs two right-hand sides and two block solves. RK4 is kept as ``method="rk4"``:
-it is the tight reference of the accuracy checks and the convergence tests.
+it is the tight reference of the accuracy checks and the convergence tests. The fixed-step
+methods here are selectable (``solver.method`` ros2, ros34pw2, rk4); the default steps with an
+error estimate (:mod:`tramdyn.sim.adaptive`).
 
 The loop runs in chunks so that Python can show progress between them; inside a chunk nothing
 allocates.
@@ -119,7 +123,12 @@ def rosenbrock_tableau(name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, n
 C_RHS = 0  #: right-hand-side evaluations
 C_JACOBIANS = 1  #: Jacobian block updates
 C_FACTOR_FAILURES = 2  #: singular blocks (the step falls back to explicit for that block)
-N_COUNTERS = 3
+C_FACTORIZATIONS = 3  #: factorisations of I − γ h W (a new Jacobian or a new step size)
+C_ACCEPTED = 4  #: accepted steps (adaptive)
+C_REJECTED = 5  #: rejected steps (adaptive: error estimate above the tolerance)
+C_LANDINGS = 6  #: steps shortened to end on a record instant, a discontinuity or a chunk end
+C_EDCS_REDOS = 7  #: steps redone to end on an EDCS sample where the authority moved
+N_COUNTERS = 8
 
 
 @kernel
@@ -154,6 +163,49 @@ def lu_factor(matrix, n, pivots):
 
 
 @kernel
+def invert_in_place(matrix, n, pivots):
+    """``matrix[:n, :n]`` ← its inverse, by Gauss-Jordan elimination with partial pivoting.
+
+    Returns False for a singular matrix (a zero pivot; the matrix is then left part-reduced).
+    """
+    for k in range(n):
+        best = k
+        largest = abs(matrix[k, k])
+        for i in range(k + 1, n):
+            if abs(matrix[i, k]) > largest:
+                largest = abs(matrix[i, k])
+                best = i
+        pivots[k] = best
+        if largest == 0.0:
+            return False
+        if best != k:
+            for j in range(n):
+                swap = matrix[k, j]
+                matrix[k, j] = matrix[best, j]
+                matrix[best, j] = swap
+        inverse = 1.0 / matrix[k, k]
+        matrix[k, k] = 1.0
+        for j in range(n):
+            matrix[k, j] *= inverse
+        for i in range(n):
+            if i != k:
+                factor = matrix[i, k]
+                if factor != 0.0:
+                    matrix[i, k] = 0.0
+                    for j in range(n):
+                        matrix[i, j] -= factor * matrix[k, j]
+    # the row swaps of the elimination are column swaps of the inverse, in reverse order
+    for k in range(n - 1, -1, -1):
+        p = pivots[k]
+        if p != k:
+            for i in range(n):
+                swap = matrix[i, k]
+                matrix[i, k] = matrix[i, p]
+                matrix[i, p] = swap
+    return True
+
+
+@kernel
 def lu_solve(lu, n, pivots, x):
     """Solve (LU) x = b in place (``x`` holds b on entry), with the pivots of :func:`lu_factor`."""
     for k in range(n):
@@ -175,9 +227,9 @@ def lu_solve(lu, n, pivots, x):
 
 
 @kernel
-def update_blocks(t, state, f0, gamma_dt, args, blocks, counters, diagnostics0):
-    """Forward-difference Jacobian blocks at (t, state), with f0 = f(t, state), and the
-    inverse of I − γ dt J of every block (``gamma_dt`` = γ dt).
+def compute_jacobian(t, state, f0, args, blocks, counters, diagnostics0):
+    """Forward-difference Jacobian blocks at (t, state), with f0 = f(t, state), kept raw in
+    ``blocks`` for :func:`factor_blocks` (which scales them by γ h for a step h and inverts).
 
     With the speed row on (variable speed, :func:`allocate_blocks`), also the row of the
     vehicle speed: its derivative with respect to each block's states, from the change of
@@ -188,16 +240,16 @@ def update_blocks(t, state, f0, gamma_dt, args, blocks, counters, diagnostics0):
     derivative is the speed row's, handled exactly by :func:`solve_blocks`), so the blocks
     keep only the rest of those rows.
     """
-    block_index, block_size, matrices, pivots, ok, perturbed, f_perturbed, steps, scratch = (
-        blocks[0], blocks[1], blocks[2], blocks[3], blocks[4], blocks[5], blocks[6], blocks[7],
-        blocks[8],
+    block_index, block_size, perturbed, f_perturbed, steps, scratch = (
+        blocks[0], blocks[1], blocks[5], blocks[6], blocks[7], blocks[8],
     )
+    speed_row_setup, x_row = blocks[16], blocks[17]
+    jacobian, speed_difference, speed_change = blocks[19], blocks[20], blocks[21]
+    row_change, row_inverse_step = blocks[22], blocks[23]
     n_blocks, width = block_index.shape
     diagnostics = scratch
-    speed_row, u_speed, schur, speed_row_setup = blocks[13], blocks[14], blocks[15], blocks[16]
     speed_row_on = speed_row_setup[0] > 0.0
     inverse_mass = speed_row_setup[1]
-    x_row = blocks[17]
     speed_index = blocks[12][0]
     for k in range(width):
         for i in range(state.size):
@@ -224,43 +276,86 @@ def update_blocks(t, state, f0, gamma_dt, args, blocks, counters, diagnostics0):
                     change = f_perturbed[row] - f0[row]
                     if i == x_row[b]:
                         change += frame  # without the frame's acceleration (see above)
-                    derivative = change * inverse_step
-                    matrices[b, i, k] = (1.0 if i == k else 0.0) - gamma_dt * derivative
+                    jacobian[b, i, k] = change * inverse_step
                 if speed_row_on:
                     # the speed's acceleration is the sum of the contact forces over the mass
                     change = 0.0
                     for w in (2 * b, 2 * b + 1):
                         change += diagnostics[w, 0] - diagnostics0[w, 0]
-                    speed_row[b, k] = -gamma_dt * change * inverse_mass * inverse_step
+                    row_change[b, k] = change
+                    row_inverse_step[b, k] = inverse_step
     # the column of the vehicle speed: the creepages of every wheel depend on it stiffly, and a
     # W without it loses an order where the speed changes (traction, braking: the wheel spins
     # lag the speed by O(dt), -1.8 % in the acceleration at 0.5 ms without it)
-    coupling = blocks[11]
     for i in range(state.size):
         perturbed[i] = state[i]
     step = JACOBIAN_RELATIVE_STEP * max(abs(state[speed_index]), JACOBIAN_STEP_FLOOR)
     perturbed[speed_index] = state[speed_index] + step
-    step = perturbed[speed_index] - state[speed_index]
+    speed_change[0] = perturbed[speed_index] - state[speed_index]
     rhs(t, perturbed, f_perturbed, *args, diagnostics)
     counters[C_RHS] += 1
-    frame = f_perturbed[speed_index] - f0[speed_index] if speed_row_on else 0.0
+    speed_change[1] = f_perturbed[speed_index] - f0[speed_index] if speed_row_on else 0.0
     for b in range(n_blocks):
         for i in range(block_size[b]):
             row = block_index[b, i]
-            coupling[b, i] = gamma_dt * (f_perturbed[row] - f0[row]) / step
+            speed_difference[b, i] = f_perturbed[row] - f0[row]
+    counters[C_JACOBIANS] += 1
+
+
+@kernel
+def factor_blocks(gamma_dt, blocks, counters):
+    """The inverse of I − γ dt J of every block from the raw blocks of
+    :func:`compute_jacobian` (``gamma_dt`` = γ dt), the speed column (and row, with the speed
+    row on) scaled by γ dt, and the speed's Schur complement."""
+    block_index, block_size, matrices, pivots, ok = (
+        blocks[0], blocks[1], blocks[2], blocks[3], blocks[4],
+    )
+    coupling, speed_row, u_speed, schur, speed_row_setup, x_row = (
+        blocks[11], blocks[13], blocks[14], blocks[15], blocks[16], blocks[17],
+    )
+    jacobian, speed_difference, speed_change = blocks[19], blocks[20], blocks[21]
+    row_change, row_inverse_step, gauss_jordan = blocks[22], blocks[23], blocks[24][0] > 0.0
+    speed_row_on = speed_row_setup[0] > 0.0
+    inverse_mass = speed_row_setup[1]
+    n_blocks = block_index.shape[0]
+    step = speed_change[0]
+    frame = speed_change[1]
+    for b in range(n_blocks):
+        n = block_size[b]
+        for i in range(n):
+            for k in range(n):
+                matrices[b, i, k] = (1.0 if i == k else 0.0) - gamma_dt * jacobian[b, i, k]
+            coupling[b, i] = gamma_dt * speed_difference[b, i] / step
             if i == x_row[b]:
                 # the frame's acceleration taken out, and the −1 of eliminating it through the
                 # speed's row: (B x)_u = r_u + r_V + (γ dt ∂f̃_u/∂V − 1) x_V
                 coupling[b, i] += gamma_dt * frame / step - 1.0
+        if speed_row_on:
+            for k in range(n):
+                speed_row[b, k] = (
+                    -gamma_dt * row_change[b, k] * inverse_mass * row_inverse_step[b, k]
+                )
     speed_diagonal = 1.0 - gamma_dt * frame / step
     # the explicit inverse of every block: a solve is then one dense matrix-vector product,
     # summed column by column so that the inner loop has no dependency chain and vectorises
     # (row-wise dot products and forward/back substitution are bound by the latency of their
-    # running sums: about 3 µs per step on module-a, as much as a right-hand side)
+    # running sums: about 3 µs per step on module-a, as much as a right-hand side). It is
+    # stored transposed (column j contiguous). The error-controlled methods re-factorise at
+    # every change of the step and invert in place by Gauss-Jordan elimination (n³
+    # multiply-adds, the inverse of the transposed block); the fixed-step methods keep the LU
+    # factorisation followed by n solves (7n³/3; their results stay as they were)
     inverses = blocks[10]
     local = blocks[9]
     for b in range(n_blocks):
         n = block_size[b]
+        if gauss_jordan:
+            for i in range(n):
+                for k in range(n):
+                    inverses[b, k, i] = matrices[b, i, k]
+            ok[b] = invert_in_place(inverses[b], n, pivots[b])
+            if not ok[b]:
+                counters[C_FACTOR_FAILURES] += 1
+            continue
         ok[b] = lu_factor(matrices[b], n, pivots[b])
         if not ok[b]:
             counters[C_FACTOR_FAILURES] += 1
@@ -287,7 +382,16 @@ def update_blocks(t, state, f0, gamma_dt, args, blocks, counters, diagnostics0):
             for i in range(n):
                 total += speed_row[b, i] * u_speed[b, i]
         schur[0] = total
-    counters[C_JACOBIANS] += 1
+    counters[C_FACTORIZATIONS] += 1
+
+
+@kernel
+def update_blocks(t, state, f0, gamma_dt, args, blocks, counters, diagnostics0):
+    """Forward-difference Jacobian blocks at (t, state), with f0 = f(t, state), and the
+    inverse of I − γ dt J of every block (``gamma_dt`` = γ dt): :func:`compute_jacobian`, then
+    :func:`factor_blocks`."""
+    compute_jacobian(t, state, f0, args, blocks, counters, diagnostics0)
+    factor_blocks(gamma_dt, blocks, counters)
 
 
 @kernel
@@ -631,6 +735,7 @@ def allocate(n_state: int, n_wheels: int) -> tuple[np.ndarray, ...]:
 def allocate_blocks(
     block_index: np.ndarray, n_state: int, n_wheels: int, speed_index: int = 0,
     speed_row_mass: float = 0.0, x_velocity_rows: np.ndarray | None = None,
+    gauss_jordan: bool = False,
 ) -> tuple:
     """Work arrays of the Jacobian blocks.
 
@@ -642,7 +747,8 @@ def allocate_blocks(
     creep forces' dependence on the speed, Σ f11 / (V M), exceeds about 2 / dt (module-a:
     below about 0.5 m/s at 0.5 ms): braking to a standstill needs it. ``x_velocity_rows``:
     the state indices of every body's longitudinal velocity, whose rows hold −dV/dt (needed
-    with the speed row).
+    with the speed row). ``gauss_jordan``: invert the blocks by Gauss-Jordan elimination
+    (the error-controlled methods, which re-factorise often) rather than LU and n solves.
     """
     block_index = np.ascontiguousarray(block_index, dtype=np.int64)
     n_blocks, width = block_index.shape
@@ -681,11 +787,17 @@ def allocate_blocks(
         np.zeros((n_blocks, width, width)),
         np.zeros((n_blocks, width)),
         np.array([speed_index], dtype=np.int64),
-        np.zeros((n_blocks, width)),
-        np.zeros((n_blocks, width)),
-        np.ones(1),
+        np.zeros((n_blocks, width)),  # 13: the speed's row over each block, scaled by γ dt
+        np.zeros((n_blocks, width)),  # 14: u_b = B_b⁻¹ c_b
+        np.ones(1),  # 15: the speed's Schur complement
         np.array([1.0 if speed_row_mass > 0.0 else 0.0,
-                  1.0 / speed_row_mass if speed_row_mass > 0.0 else 0.0]),
-        x_row,
-        explicit_x,
+                  1.0 / speed_row_mass if speed_row_mass > 0.0 else 0.0]),  # 16
+        x_row,  # 17
+        explicit_x,  # 18
+        np.zeros((n_blocks, width, width)),  # 19: raw Jacobian blocks
+        np.zeros((n_blocks, width)),  # 20: f(speed + step) − f in the block rows
+        np.array([1.0, 0.0]),  # 21: that speed step, and the speed's own change
+        np.zeros((n_blocks, width)),  # 22: the speed row's raw change of the forces
+        np.ones((n_blocks, width)),  # 23: 1 / the step of each column
+        np.array([1.0 if gauss_jordan else 0.0]),  # 24: invert by Gauss-Jordan
     )

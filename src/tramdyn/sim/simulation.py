@@ -26,12 +26,16 @@ from tramdyn.drive.dcs import AXLE_STATES, WHEEL_STATES, DriveLayout
 from tramdyn.errors import ComputationError, InputError
 from tramdyn.io import InterruptNotes, atomic_path
 from tramdyn.sim.integrate import (
+    C_ACCEPTED,
+    C_EDCS_REDOS,
     C_FACTOR_FAILURES,
+    C_FACTORIZATIONS,
     C_JACOBIANS,
+    C_LANDINGS,
+    C_REJECTED,
     C_RHS,
     METHOD_RK4,
     METHOD_ROSENBROCK,
-    METHODS,
     N_COUNTERS,
     ROSENBROCK_METHODS,
     allocate,
@@ -39,6 +43,7 @@ from tramdyn.sim.integrate import (
     rosenbrock_tableau,
     run_chunk,
 )
+from tramdyn.sim.integrate import METHODS as FIXED_METHODS
 from tramdyn.sim.records import RecordBuffer
 from tramdyn.sim.rhs import (
     N_DIAG,
@@ -56,8 +61,13 @@ STATUS_TEXT = {
     1: "diverged (NaN or infinite state)",
     2: "derailment: a wheel left the tabulated lateral range (flange climb or wheel off the rail)",
     3: "derailment: Y/Q above the limit over the set distance",
+    4: "diverged (the error-controlled step fell below solver.min_step)",
+    5: "internal error: the record buffer was too small for a chunk",
 }
 
+#: the error-controlled methods (tramdyn.sim.adaptive); the default comes first
+ADAPTIVE_METHODS = ("ros2-adaptive", "ros34pw2-adaptive")
+METHODS = ADAPTIVE_METHODS + FIXED_METHODS
 
 #: simulated seconds of records a streamed run holds before writing them (tram35 ``edcs`` at
 #: 200 Hz: 1000 records, 4 MB; a hard kill loses at most this much of the run)
@@ -65,6 +75,14 @@ STREAM_WINDOW = 5.0
 
 
 INTEGRATOR_TEXT = {
+    "ros34pw2-adaptive": (
+        "ros34pw2-adaptive (Rosenbrock-W, order 3, error-controlled step with the embedded "
+        "order-2 solution, per-axle Jacobian blocks)"
+    ),
+    "ros2-adaptive": (
+        "ros2-adaptive (Rosenbrock-W, order 2, error-controlled step with the embedded "
+        "order-1 solution, per-axle Jacobian blocks)"
+    ),
     "ros2": "ros2 (Rosenbrock-W, order 2, fixed step, per-axle Jacobian blocks)",
     "ros34pw2": "ros34pw2 (Rosenbrock-W, order 3, fixed step, per-axle Jacobian blocks)",
     "rk4": "rk4 (fixed step)",
@@ -75,17 +93,41 @@ INTEGRATOR_TEXT = {
 class SolverSpec:
     """Time-step settings."""
 
-    #: "ros2": linearly implicit Rosenbrock-W method with per-axle Jacobian blocks (default);
-    #: "rk4": classical explicit Runge-Kutta (the tight reference of the accuracy checks)
-    method: str = "ros2"
-    time_step: float | None = None  #: [s]; None: chosen from the speed (see ``auto_time_step``)
-    #: ros2: longest simulated time between two updates of the Jacobian blocks [s]
+    #: "ros2-adaptive": error-controlled ROS2 (default, :mod:`tramdyn.sim.adaptive`);
+    #: "ros34pw2-adaptive": error-controlled ROS34PW2; fixed steps: "ros2", "ros34pw2"
+    #: (Rosenbrock-W with per-axle Jacobian blocks), "rk4" (classical explicit Runge-Kutta,
+    #: the tight reference of the accuracy checks)
+    method: str = "ros2-adaptive"
+    #: [s]; fixed-step methods: the step (None: chosen from the speed, ``auto_time_step``);
+    #: adaptive: the first step (None: ``FIRST_STEP``)
+    time_step: float | None = None
+    #: Rosenbrock methods: longest simulated time between two updates of the Jacobian blocks [s]
     jacobian_interval: float = 0.1
     output_rate: float = 200.0  #: recorded samples per second [Hz]
     chunk: float = 0.25  #: simulated seconds between progress reports [s]
     #: derailment criterion: Y/Q above ``yq_limit`` over ``yq_distance`` metres stops the run
     yq_limit: float = 1.5
     yq_distance: float = 2.0
+    #: adaptive: relative tolerance of the body coordinates, body velocities and drive states,
+    #: and absolute tolerances by state group (``tolerance_arrays``). Chosen from a scan against
+    #: rk4 at 1/24 ms (issue 19: frictional energy per bogie within 0.2 % and B1's single-wheel
+    #: peaks within 3 % on ``edcs``, tram35 and module-a; IRW tangent energy within 2 % on
+    #: seeds 1-3; docs/performance.md): the body velocities' atol is the one that matters (at
+    #: 3e-4 m/s seed 2's B1 energy is +3.2 %, at 1e-4 +0.14 %, the axles' vertical velocities
+    #: then setting the step); spins and drive states at 1e-3 changed no result by more than
+    #: 0.1 % and saved 8 % of the steps on tram35 ``edcs`` (the scan was made on the model
+    #: before issue 16's data; on today's, the same setting gives 0.02 %, 1.9 % and 0.24 %
+    #: against the three targets)
+    rtol: float = 3e-3
+    atol_positions: float = 3e-6  #: body coordinates and vehicle position [m, rad]
+    #: body velocities and vehicle speed [m/s, rad/s]: 1e-4 m/s is a creepage of 1e-5 at
+    #: 10 m/s, 5 % of an IRW's creepages on tangent track; the axles' vertical and roll
+    #: velocities (the Hertz contact modes) set the step with it
+    atol_velocities: float = 1e-4
+    atol_spins: float = 3e-4  #: wheel spins [rad/s] (a creepage of 1e-5 at 10 m/s)
+    atol_drive: float = 3e-4  #: drive states, as a fraction of each one's scale [-]
+    max_step: float = 2.5e-3  #: adaptive: longest step [s]
+    min_step: float = 1e-8  #: adaptive: a rejected step below this stops the run [s]
 
     def __post_init__(self) -> None:
         if self.method not in METHODS:
@@ -102,6 +144,24 @@ class SolverSpec:
             raise InputError("solver.yq_limit", self.yq_limit, "between 0.1 and 10")
         if not 0.0 < self.yq_distance <= 1000.0:
             raise InputError("solver.yq_distance", self.yq_distance, "between 0 and 1000 m")
+        if not 1e-10 <= self.rtol <= 0.1:
+            raise InputError("solver.rtol", self.rtol, "between 1e-10 and 0.1")
+        for name in ("atol_positions", "atol_velocities", "atol_spins", "atol_drive"):
+            value = getattr(self, name)
+            if not 1e-14 <= value <= 1.0:
+                raise InputError(f"solver.atol.{name[5:]}", value, "between 1e-14 and 1")
+        if not 1e-6 <= self.max_step <= 5e-3:
+            raise InputError("solver.max_step", self.max_step, "between 1e-6 and 5e-3 s")
+        if not 1e-12 <= self.min_step <= 1e-5:
+            raise InputError("solver.min_step", self.min_step, "between 1e-12 and 1e-5 s")
+
+    @property
+    def adaptive(self) -> bool:
+        return self.method in ADAPTIVE_METHODS
+
+
+#: first step of the adaptive method when none is given [s] (the controller grows it)
+FIRST_STEP = 1e-4
 
 
 def auto_time_step(speed: float, method: str = "ros2") -> float:
@@ -268,6 +328,9 @@ class Simulation:
     end_position: float | None = None
     #: the :class:`tramdyn.track.route.Route` run on, for the results (its profile, segments)
     route: object | None = None
+    #: adaptive method: a (rows, tramdyn.sim.adaptive.N_LOG) array that receives one row per
+    #: attempted step (time, step, error norm, outcome, ...) while it has room; None: no log
+    step_log: np.ndarray | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         if not 0.0 < self.speed <= 40.0:
@@ -310,7 +373,12 @@ class Simulation:
         step_speed = self.speed if profile is None else min(
             max(self.speed, profile.lowest_limit), profile.lowest_limit
         )
-        self.time_step = self.solver.time_step or auto_time_step(step_speed, self.solver.method)
+        if self.solver.adaptive:
+            self.time_step = self.solver.time_step or FIRST_STEP
+        else:
+            self.time_step = self.solver.time_step or auto_time_step(
+                step_speed, self.solver.method
+            )
         axle_x = vehicle.body_x0[vehicle.axle_body]
         # x of the leading and trailing axle from the vehicle reference (0 without axles)
         self.front_axle_x = float(axle_x.max()) if axle_x.size else 0.0
@@ -346,7 +414,10 @@ class Simulation:
             parameters = drive.drive_parameters()
             drive_params = parameters.drive_array()
             escs_params = parameters.escs_array()
-            self._edcs_params = parameters.edcs_array(self.time_step)
+            # the EDCS runs at every fixed step, or with adaptive steps every edcs.sample_time
+            self._edcs_params = parameters.edcs_array(
+                parameters.edcs.sample_time.value if self.solver.adaptive else self.time_step
+            )
         else:
             from tramdyn.drive.dcs import N_DRIVE_PARAMS
             from tramdyn.drive.escs import N_ESCS_PARAMS
@@ -699,7 +770,8 @@ class Simulation:
         # Ctrl-C and SIGTERM during the time stepping stop it between two chunks
         interrupts = InterruptNotes()
         try:
-            return self._run(progress, initial_state, out, window, streams, interrupts)
+            run = self._run_adaptive if self.solver.adaptive else self._run
+            return run(progress, initial_state, out, window, streams, interrupts)
         except BaseException as error:  # a bug or an error while writing: keep the records
             for stream in streams:
                 stream.abandon(f"{type(error).__name__}: {error}")
@@ -915,6 +987,10 @@ class Simulation:
             "n_jacobians": int(counters[C_JACOBIANS]),
             "n_singular_blocks": int(counters[C_FACTOR_FAILURES]),
             "n_rechecks": n_rechecks,
+            "n_accepted": steps_done,
+            "n_rejected": 0,
+            "min_step_s": dt,
+            "max_step_s": dt,
         })
         meta["events"] = events
         if edcs_on:
@@ -929,6 +1005,394 @@ class Simulation:
                 )
         meta["run_end"] = run_end if failure is None else "failed"
         # imported here: xarray takes about 0.4 s to import, which need not delay the first step
+        import xarray as xr
+
+        from tramdyn.sim.results import build_dataset
+
+        if stream is not None:
+            records.flush(record_index, record_index)
+            path = stream.finish(meta, stop_times)
+            return xr.open_dataset(path)
+        held = records.held(record_index)
+        return build_dataset(
+            self, *held[:3], meta, held[3], driver=(held[4], stop_times) if driver_on else None,
+        )
+
+    def edcs_sample_time(self) -> float:
+        """The period [s] the EDCS logic runs at (the fixed step, or ``edcs.sample_time``)."""
+        from tramdyn.drive.edcs import C_TIME_STEP
+
+        params = self._edcs_params
+        return float(params[C_TIME_STEP]) if params is not None else self.time_step
+
+    def tolerance_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """(atol, rtol) per state of the error-controlled method, by state group: a state's
+        error estimate is compared with atol + rtol · |y|.
+
+        Body coordinates: ``atol_positions`` [m, rad] and ``rtol``; body velocities:
+        ``atol_velocities`` [m/s, rad/s] and ``rtol``; wheel spins: ``atol_spins`` [rad/s] and
+        no relative part (a spin's size is the rolling speed, its error matters against the
+        creepage); vehicle position and speed: the position and velocity atol, no relative part
+        (V enters every creepage); drive states: ``atol_drive`` times each one's scale (the
+        base current for the currents, 1 pu for the current controllers' integral parts, the
+        torque limit for the shaft integral, 1 rad/s for its filtered speed difference) and
+        ``rtol``; frictional and the motors' energies: not in the norm (atol inf): they
+        integrate the others.
+        """
+        from tramdyn.drive.dcs import AXLE_STATES, I_D, I_Q, WHEEL_STATES, Z_D, Z_Q
+        from tramdyn.drive.escs import ESCS_FILTER, ESCS_INTEGRAL
+
+        solver = self.solver
+        nb = self.vehicle.n_bodies
+        atol = np.empty(self.n_state)
+        rtol = np.zeros(self.n_state)
+        atol[: 6 * nb] = solver.atol_positions
+        rtol[: 6 * nb] = solver.rtol
+        atol[6 * nb : 12 * nb] = solver.atol_velocities
+        rtol[6 * nb : 12 * nb] = solver.rtol
+        atol[12 * nb : self.index_s] = solver.atol_spins
+        atol[self.index_s] = solver.atol_positions
+        atol[self.index_speed] = solver.atol_velocities
+        atol[self.index_energy : self.index_drive] = np.inf
+        if self.drive.motors:
+            parameters = self.drive.drive_parameters()
+            base_current = float(parameters.dcs.base_current.value)
+            torque_limit = float(parameters.motor.torque_limit.value)
+            layout = self.drive_layout
+            drive = slice(self.index_drive, self.index_electrical)
+            rtol[drive] = solver.rtol
+            # the motors' energies: not in the norm (they integrate the other states)
+            atol[self.index_electrical : self.n_state] = np.inf
+            for w in range(layout.n_wheels):
+                o = self.index_drive + WHEEL_STATES * w
+                atol[o + I_D] = atol[o + I_Q] = solver.atol_drive * base_current
+                atol[o + Z_D] = atol[o + Z_Q] = solver.atol_drive
+            for a in range(layout.n_axles):
+                o = self.index_drive + layout.axle_start + AXLE_STATES * a
+                atol[o + ESCS_INTEGRAL] = solver.atol_drive * torque_limit
+                atol[o + ESCS_FILTER] = solver.atol_drive
+        return atol, rtol
+
+    def discontinuities(self) -> tuple[np.ndarray, np.ndarray]:
+        """(vehicle positions [m], times [s]) at which the right-hand side is not smooth.
+
+        Positions: where any body's track frame (at s + x0 of the body) passes a segment
+        boundary of the layout, where an axle passes a grid point of the irregularity (linear
+        between them), and the edges of position-based torque-program windows (with their
+        ramps' ends); times: the same edges of time-based windows. Sorted, unique.
+        """
+        from tramdyn.drive.torque_program import A_BASIS, BASIS_TIME
+
+        boundaries = np.asarray(self.layout.boundaries, dtype=float)
+        offsets = np.unique(np.asarray(self.vehicle.body_x0, dtype=float))
+        positions = [(boundaries[:, None] - offsets[None, :]).ravel()]
+        times = []
+        program = self.drive.torque_program()
+        edges = []
+        for start, end, _ in program.windows:
+            edges += [start, end]
+            if program.ramp > 0.0:
+                edges += [min(start + program.ramp, end), max(end - program.ramp, start)]
+        if edges:
+            if int(program.array[A_BASIS]) == BASIS_TIME:
+                times.append(np.array(edges))
+            else:
+                positions.append(np.array(edges))
+        irregularity = self.irregularity
+        table = np.asarray(irregularity.table)
+        if table.size and np.any(table[:, :8] != 0.0):
+            # the rails are linear between the grid points: their slopes (and so the contact
+            # velocities) step where an axle passes one. Landing there matters: tangent, IRW,
+            # seed 2, default tolerances: B2 frictional energy −16.7 % against rk4 at 1/24 ms
+            # without, +1.4 % with (docs/performance.md)
+            nodes = float(irregularity.s_start) + float(irregularity.step) * np.arange(
+                table.shape[0]
+            )
+            axles = np.unique(np.asarray(self.vehicle.body_x0)[self.vehicle.axle_body])
+            positions.append((nodes[:, None] - axles[None, :]).ravel())
+        position_stops = np.unique(np.concatenate(positions))
+        time_stops = np.unique(np.concatenate(times)) if times else np.zeros(0)
+        return position_stops, time_stops[time_stops > 0.0]
+
+    def _run_adaptive(self, progress, initial_state, out, window, streams: list, interrupts):
+        """:meth:`_run` with the error-controlled method (:mod:`tramdyn.sim.adaptive`)."""
+        from tramdyn.drive.speed_profile import RECORDED, driver_torque_command
+        from tramdyn.drive.torque_program import A_BASE
+        from tramdyn.sim.adaptive import (
+            A_DRIVER_NEXT,
+            A_EDCS_STOP,
+            A_HELD_TIME,
+            A_MAX_STEP,
+            A_MIN_FREE_STEP,
+            A_MIN_STEP,
+            A_STEP,
+            CONTROLLER,
+            CONTROLLER_SLOTS,
+            N_CONTROL,
+            N_LOG,
+            N_SETTINGS,
+            P_DRIVER_TIME,
+            P_JACOBIAN_INTERVAL,
+            P_MAX_STEP,
+            P_MIN_STEP,
+            P_RECORD_INTERVAL,
+            P_SAMPLE_TIME,
+            embedded_tableau,
+            run_adaptive,
+        )
+
+        solver = self.solver
+        n = self.n_state
+        n_wheels = 2 * self.vehicle.n_axles
+        n_bogies = len(self.vehicle.bogie_names)
+        interval = 1.0 / solver.output_rate
+        n_records = int(np.floor(self.duration / interval + 1e-9)) + 1
+        if (n_records - 1) * interval < self.duration - 1e-9:
+            n_records += 1  # the final state, after the last record instant
+        sample_time = self.edcs_sample_time()
+        profile = self.drive.speed_profile
+        driver_on = profile is not None
+        driver_time = float(profile.sample_time) if driver_on else 1.0
+        settings = np.zeros(N_SETTINGS)
+        settings[P_MAX_STEP] = solver.max_step
+        settings[P_MIN_STEP] = solver.min_step
+        settings[P_JACOBIAN_INTERVAL] = solver.jacobian_interval
+        settings[P_RECORD_INTERVAL] = interval
+        settings[P_SAMPLE_TIME] = sample_time
+        settings[P_DRIVER_TIME] = driver_time
+        for key, value in CONTROLLER.items():
+            if key in CONTROLLER_SLOTS:
+                settings[CONTROLLER_SLOTS[key]] = value
+        a, c, m, e, stage_time, gamma, order = embedded_tableau(solver.method.split("-")[0])
+        tableau = (a, c, m, e, stage_time, gamma, float(order), np.zeros((m.size, n)))
+        tolerance = self.tolerance_arrays()
+        position_stops, time_stops = self.discontinuities()
+        blocks = allocate_blocks(
+            self.jacobian_blocks(), n, n_wheels, self.index_speed,
+            # variable speed: the speed implicit too (its row in W), else braking to rest fails
+            float(self.vehicle.body_mass.sum()) if self.variable_speed else 0.0,
+            6 * self.vehicle.n_bodies + 6 * np.arange(self.vehicle.n_bodies),
+            gauss_jordan=True,
+        )
+        edcs_on = self.drive.mode == "edcs"
+        bogie_authority = np.full(n_bogies, 1.0 if self.drive.motors else 0.0)
+        # every shaft starts as the EDCS buffers do (on), also on a second run of this object
+        self.axle_authority[:] = bogie_authority[self._axle_bogie_index()]
+        params, limit_s, limit_v, stop_s, stop_dwell, driver_start = self._driver
+        recorded_driver = np.array(RECORDED, dtype=np.int64)
+        # the EDCS runs once per sample: that many updates bound its events
+        n_samples = int(np.ceil(self.duration / sample_time)) + 1
+
+        def fresh(t_end: float, on: bool):
+            """Everything one run mutates, from t = 0 (the compile probe uses its own)."""
+            buffers = self._edcs_buffers(sample_time, n_bogies, n_samples if edcs_on else 0)
+            edcs = (
+                buffers.params, buffers.state, buffers.ring, buffers.event_time,
+                buffers.event_bogie, buffers.event_kind, buffers.event_count,
+                self._trailing_wheels(), self._axle_bogie_index(), self.axle_authority,
+            )
+            samples_per_step = int(np.ceil(solver.max_step / sample_time)) + 2
+            sampling = (
+                sample_time, np.zeros(1, dtype=np.int64), np.zeros(n_wheels),
+                np.zeros(n_wheels), np.zeros(n_wheels), np.zeros(n_wheels),
+                np.zeros_like(buffers.state), np.zeros((n_bogies, 2 * samples_per_step)),
+                np.zeros(3, dtype=np.int64),
+            )
+            control = np.zeros(N_CONTROL)
+            control[A_STEP] = min(self.time_step, solver.max_step)
+            control[A_MIN_STEP] = control[A_MIN_FREE_STEP] = np.inf
+            control[A_MAX_STEP] = 0.0
+            control[A_EDCS_STOP] = -1.0
+            control[A_DRIVER_NEXT] = 0.0
+            control[A_HELD_TIME] = 0.0
+            work = (
+                np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
+                np.zeros((n_wheels, N_DIAG)), np.zeros((n_wheels, N_DIAG)),
+                np.zeros((n_wheels, N_DIAG)), np.zeros(n_wheels), np.zeros(n_wheels),
+            )
+            stops = (
+                position_stops, np.zeros(1, dtype=np.int64), time_stops,
+                np.zeros(1, dtype=np.int64), int(self.index_s), int(self.index_speed),
+            )
+            jacobian = self._jacobian_state(1, n_wheels)[2:]
+            safety = (
+                float(solver.yq_limit), float(solver.yq_distance), np.zeros(n_wheels),
+                int(self.index_speed),
+            )
+            driver = (
+                on, int(self.index_s), int(self.index_speed), params, limit_s, limit_v,
+                stop_s, stop_dwell, driver_start.copy(), np.full((stop_s.size, 2), np.nan),
+                self.program_array if on else self.program_array.copy(), np.zeros(1),
+                6 * self.vehicle.n_bodies,
+            )
+            return buffers, edcs, sampling, control, work, stops, jacobian, safety, driver
+
+        def call(t, t_end, final, state, record_index, record_base, records, parts, counters):
+            _, edcs, sampling, control, work, stops, jacobian, safety, driver = parts
+            return run_adaptive(
+                t, t_end, final, state, record_index, record_base, n_records, *records,
+                recorded_driver, self._args, work, edcs_on, edcs, self.wheel_speed,
+                self.torque_request, bogie_authority, sampling, safety, blocks, jacobian,
+                tableau, tolerance, stops, control, settings, counters, self.step_log,
+                self._step_log_count, driver,
+            )
+
+        # compile (or load from numba's cache) first, apart from everything that is timed
+        compile_start = time.perf_counter()
+        probe = self.initial_guess()
+        saved_authority = (self.axle_authority.copy(), bogie_authority.copy())
+        if self.step_log is None or self.step_log.shape[1] != N_LOG:
+            self.step_log = np.zeros((0, N_LOG))
+        self._step_log_count = np.zeros(1, dtype=np.int64)
+        call(
+            0.0, 1e-6, True, probe, 0, 0,
+            (np.zeros(1), np.zeros((1, n)), np.zeros((1, n_wheels, N_DIAG)),
+             np.zeros((1, n_bogies)), np.zeros((1, recorded_driver.size))),
+            fresh(1e-6, False), np.zeros(N_COUNTERS, dtype=np.int64),
+        )
+        self.axle_authority[...] = saved_authority[0]
+        bogie_authority[...] = saved_authority[1]
+        self.evaluate(probe)
+        compile_time = time.perf_counter() - compile_start
+        setup_start = time.perf_counter()
+        state = self.equilibrium() if initial_state is None else np.array(initial_state, float)
+        setup_time = time.perf_counter() - setup_start
+        parts = fresh(self.duration, driver_on)
+        buffers, control, driver = parts[0], parts[3], parts[8]
+        driver_state, stop_times = driver[8], driver[9]
+        if driver_on:  # start with the torque that holds the start speed
+            self.program_array[A_BASE] = driver_torque_command(0.0, self.speed, params,
+                                                               driver_start.copy())
+        meta = {
+            "scenario": self.scenario,
+            "config": self.config,
+            "status": "running",
+            "wall_time_s": 0.0,
+            "compile_time_s": compile_time,
+            "setup_time_s": setup_time,
+            "n_steps": 0,
+            "time_step_s": 0.0,
+            "integrator": INTEGRATOR_TEXT[solver.method],
+            "output_rate_hz": solver.output_rate,
+            "speed": self.speed,
+        }
+        # the most records one call can make: those up to a step (or a driver sample) past
+        # the chunk's end, and the final state
+        reach = solver.chunk + max(solver.max_step, driver_time if driver_on else 0.0)
+        chunk_records = int(np.ceil(reach / interval)) + 2
+        stream = None
+        if out is None:
+            rows = n_records
+        else:
+            from tramdyn.sim.results import ResultsStream
+
+            # the window, this chunk and the final record; never more than the whole run (no
+            # re-check rewinds an error-controlled run)
+            window_records = max(1, int(round(window / interval)))
+            rows = min(n_records, window_records + chunk_records + 1)
+            stream = ResultsStream(out, self, meta, driver_on)
+            streams.append(stream)
+        records = RecordBuffer(
+            rows, n, n_wheels, N_DIAG, n_bogies, recorded_driver.size,
+            sink=None if stream is None else stream.append,
+        )
+        self._step_log_count[0] = 0
+        counters = np.zeros(N_COUNTERS, dtype=np.int64)
+        t = 0.0
+        record_index = 0  # numbered over the run; its row in the buffers: records.row(index)
+        status = 0
+        interrupted = False
+        run_end = "duration"
+        wall_start = time.perf_counter()
+        interrupts.start()
+        while t < self.duration - 1e-12:
+            if interrupts.requested:  # Ctrl-C or SIGTERM during the chunk before
+                interrupted = True
+                break
+            # chunk ends are not stops (the steps run past them) except the last, the duration
+            t_end = min(self.duration, t + solver.chunk)
+            final = self.duration - t_end < 0.5 * solver.chunk
+            if final:
+                t_end = self.duration
+            try:
+                records.reserve(record_index, record_index,
+                                min(chunk_records, n_records - record_index))
+                t, record_index, status = call(
+                    t, t_end, final, state, record_index, records.base,
+                    (records.time, records.state, records.diag, records.authority,
+                     records.driver),
+                    parts, counters,
+                )
+                if progress is not None:
+                    progress(t, self.duration)
+            except KeyboardInterrupt:  # off the main thread, where signals are not noted
+                interrupted = True
+                break
+            if status != 0:
+                break
+            if (self.end_position is not None
+                    and state[self.index_s] + self.front_axle_x >= self.end_position):
+                run_end = "route end"
+                break
+        if status == 0 and not interrupted and record_index < n_records:
+            # the final state, after the last record instant
+            _, diag, status = self.evaluate(state, t)
+            records.reserve(record_index, record_index, 1)
+            row = records.row(record_index)
+            records.time[row] = t
+            records.state[row] = state
+            records.diag[row] = diag
+            records.authority[row] = bogie_authority
+            records.driver[row] = driver_state[recorded_driver]
+            record_index += 1
+        events = buffers.events() if edcs_on else []
+        wall_time = time.perf_counter() - wall_start
+        failure = "interrupted" if interrupted else STATUS_TEXT.get(status)
+        accepted = int(counters[C_ACCEPTED])
+        moving_time = t - float(control[A_HELD_TIME])
+        meta.update({
+            "status": "ok" if failure is None else f"failed: {failure} at t = {t:.3f} s",
+            "wall_time_s": wall_time,
+            "n_steps": accepted,
+            # the mean accepted step (the attribute's meaning for the fixed-step methods),
+            # over the time not held standing at stops
+            "time_step_s": moving_time / accepted if accepted else 0.0,
+            "n_rhs": int(counters[C_RHS]),
+            "n_jacobians": int(counters[C_JACOBIANS]),
+            "n_singular_blocks": int(counters[C_FACTOR_FAILURES]),
+            "n_rechecks": 0,
+            "n_accepted": accepted,
+            "n_rejected": int(counters[C_REJECTED]),
+            "n_factorizations": int(counters[C_FACTORIZATIONS]),
+            "n_landings": int(counters[C_LANDINGS]),
+            "n_edcs_redos": int(counters[C_EDCS_REDOS]),
+            "min_step_s": float(control[A_MIN_STEP]) if accepted else 0.0,
+            "min_free_step_s": (
+                float(control[A_MIN_FREE_STEP]) if np.isfinite(control[A_MIN_FREE_STEP]) else 0.0
+            ),
+            "max_step_s": float(control[A_MAX_STEP]),
+            "rtol": solver.rtol,
+            "atol_positions": solver.atol_positions,
+            "atol_velocities": solver.atol_velocities,
+            "atol_spins": solver.atol_spins,
+            "atol_drive": solver.atol_drive,
+            "max_step_setting_s": solver.max_step,
+            "edcs_sample_time_s": sample_time,
+        })
+        if driver_on:
+            meta["driver_sample_time_s"] = driver_time
+        meta["events"] = events
+        if edcs_on:
+            meta["edcs_events_lost"] = buffers.lost
+            if buffers.lost:
+                import warnings
+
+                warnings.warn(
+                    f"EDCS events: {buffers.lost} switchings after the first "
+                    f"{len(events)} were not kept (buffer of tramdyn.drive.edcs.MAX_EVENTS)",
+                    RuntimeWarning, stacklevel=3,
+                )
+        meta["run_end"] = run_end if failure is None else "failed"
         import xarray as xr
 
         from tramdyn.sim.results import build_dataset
