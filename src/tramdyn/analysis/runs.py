@@ -70,7 +70,7 @@ def _steady_runs() -> list[RunSpec]:
 RUNS: dict[str, RunSpec] = {
     run.name: run
     for run in [
-        # the tangent runs at the default (error-controlled) integrator: issue 19 (docs/reproduce.md)
+        # the tangent runs at the default (error-controlled) integrator (issue 19, reproduce.md)
         *(RunSpec(f"tangent-{m}", "tangent", (f"drive.mode={m}",)) for m in MODES),
         *(RunSpec(f"curve-{m}", "curve", (f"drive.mode={m}",)) for m in MODES),
         *_steady_runs(),

@@ -298,8 +298,11 @@ class DriveParameters(DocumentedSet):
         """EDCS parameters for :func:`tramdyn.drive.edcs.edcs_update` at the RK4 step [s]."""
         from tramdyn.drive.edcs import edcs_parameter_array
 
-        # the keys of the edcs section are the keywords of edcs_parameter_array
-        values = {key: parameter.value for key, parameter in collect_leaves(self.edcs).items()}
+        # the keys of the edcs section are the keywords of edcs_parameter_array, but for
+        # sample_time: the period of the EDCS as a sampled controller of the error-controlled
+        # stepping (sim/adaptive.py), which the engine reads itself
+        values = {key: parameter.value for key, parameter in collect_leaves(self.edcs).items()
+                  if key != "sample_time"}
         return edcs_parameter_array(time_step=time_step, **values)
 
     # -- access (leaves(), values(): DocumentedSet's) -----------------------------------

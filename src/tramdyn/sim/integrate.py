@@ -249,7 +249,6 @@ def compute_jacobian(t, state, f0, args, blocks, counters, diagnostics0):
     n_blocks, width = block_index.shape
     diagnostics = scratch
     speed_row_on = speed_row_setup[0] > 0.0
-    inverse_mass = speed_row_setup[1]
     speed_index = blocks[12][0]
     for k in range(width):
         for i in range(state.size):
