@@ -122,6 +122,23 @@ def test_the_ensembles_are_exactly_the_runs_on_irregular_track():
     ]
 
 
+def test_steady_overrides_are_the_catalogues_and_hold_off_the_sweep_radii():
+    """bench/steady_crossovers.py runs the Fig. 5 case at radii of its own: the same overrides
+    as the catalogue's runs, and a radius off the sweep keeps the lateral acceleration and a
+    curve that lasts the run."""
+    from tramdyn.analysis.runs import steady_overrides
+
+    for mode in rp.MODES:
+        for radius in rp.STEADY_RADII:
+            run = rp.RUNS[rp.steady_run_name(mode, radius)]
+            assert run.overrides == steady_overrides(mode, radius)
+    scenario = rp.resolve(rp.RunSpec("off-sweep", "curve", steady_overrides("irw", 60.0)))
+    assert scenario.drive.mode == "irw" and scenario.track.curve.radius == 60.0
+    assert scenario.speed**2 / 60.0 == pytest.approx(rp.STEADY_ACCELERATION)
+    assert scenario.track.curve.length > scenario.speed * scenario.duration
+    assert scenario.duration == rp.STEADY_DURATION
+
+
 def test_fig5_sweep_reaches_500_m():
     assert rp.STEADY_RADII[0] == 25.0 and rp.STEADY_RADII[-1] == 500.0
     steps = np.diff([r for r in rp.STEADY_RADII if r >= 100.0])

@@ -9,7 +9,7 @@ import pytest
 from tramdyn.scenarios.build import build_simulation
 from tramdyn.scenarios.schema import load_scenario
 from tramdyn.sim import results
-from tramdyn.sim.rhs import D_FZ
+from tramdyn.sim.rhs import D_FZ, N_DIAG, rhs
 from tramdyn.vehicle.parameters import GRAVITY, load_vehicle
 
 
@@ -44,6 +44,24 @@ def test_static_equilibrium_carries_the_weight(vehicle, load):
     # and the accelerations vanish
     nb = sim.vehicle.n_bodies
     assert np.abs(dstate[6 * nb : 12 * nb]).max() < 2e-2
+
+
+def test_the_public_rhs_arguments_drive_the_rhs_as_evaluate_does():
+    """``Simulation.rhs_arguments`` (the solve_ivp baseline of bench/performance/ivp.py calls
+    the numba RHS with them): the same derivatives as ``evaluate``, and the simulation's own
+    arrays, so a change of the shaft authority reaches both."""
+    sim = simulation("edcs", "vehicle.name=module-a")
+    state = sim.initial_guess()
+    n_wheels = 2 * sim.vehicle.n_axles
+    for authority in (1.0, 0.0):
+        sim.axle_authority[:] = authority
+        dstate, diagnostics = np.zeros(sim.n_state), np.zeros((n_wheels, N_DIAG))
+        status = rhs(0.1, state, dstate, *sim.rhs_arguments, diagnostics)
+        expected, expected_diagnostics, expected_status = sim.evaluate(state, 0.1)
+        assert status == expected_status == 0
+        np.testing.assert_array_equal(dstate, expected)
+        np.testing.assert_array_equal(diagnostics, expected_diagnostics)
+    assert any(argument is sim.axle_authority for argument in sim.rhs_arguments)
 
 
 @pytest.mark.parametrize(

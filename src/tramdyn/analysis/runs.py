@@ -43,28 +43,30 @@ def steady_run_name(mode: str, radius: float) -> str:
     return f"steady-{mode}-R{radius:03.0f}"
 
 
+def steady_overrides(mode: str, radius: float) -> tuple[str, ...]:
+    """The overrides of the ``curve`` preset for one run of the Fig. 5 sweep: ``drive.mode``
+    ``mode`` on a curve of ``radius`` [m] at :data:`STEADY_ACCELERATION`, for
+    :data:`STEADY_DURATION` after :data:`STEADY_APPROACH` of tangent (also for radii off
+    :data:`STEADY_RADII`, as bench/steady_crossovers.py runs them)."""
+    speed = math.sqrt(STEADY_ACCELERATION * radius)
+    # long enough that the whole vehicle stays in the curve to the end
+    length = max(200.0, speed * STEADY_DURATION + 60.0)
+    return (
+        f"drive.mode={mode}",
+        f"track.curve.radius={radius}",
+        f"track.curve.length={length}",
+        f"track.approach={STEADY_APPROACH}",
+        f"speed={speed!r}",
+        f"duration={STEADY_DURATION}",
+    )
+
+
 def _steady_runs() -> list[RunSpec]:
-    runs = []
-    for mode in MODES:
-        for radius in STEADY_RADII:
-            speed = math.sqrt(STEADY_ACCELERATION * radius)
-            # long enough that the whole vehicle stays in the curve to the end
-            length = max(200.0, speed * STEADY_DURATION + 60.0)
-            runs.append(
-                RunSpec(
-                    steady_run_name(mode, radius),
-                    "curve",
-                    (
-                        f"drive.mode={mode}",
-                        f"track.curve.radius={radius}",
-                        f"track.curve.length={length}",
-                        f"track.approach={STEADY_APPROACH}",
-                        f"speed={speed!r}",
-                        f"duration={STEADY_DURATION}",
-                    ),
-                )
-            )
-    return runs
+    return [
+        RunSpec(steady_run_name(mode, radius), "curve", steady_overrides(mode, radius))
+        for mode in MODES
+        for radius in STEADY_RADII
+    ]
 
 
 RUNS: dict[str, RunSpec] = {

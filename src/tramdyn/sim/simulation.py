@@ -517,6 +517,19 @@ class Simulation:
         )
         return (*arrays, profile.initial_state(self.speed, self.start + self.front_axle_x))
 
+    @property
+    def rhs_arguments(self) -> tuple:
+        """The arguments of :func:`tramdyn.sim.rhs.rhs` between ``(t, state, dstate)`` and
+        ``diagnostics``, for driving the right-hand side from outside the engine's integrators
+        (e.g. ``scipy.integrate.solve_ivp``): ``rhs(t, state, dstate, *sim.rhs_arguments,
+        diagnostics)`` fills ``dstate`` and ``diagnostics`` (``n_wheels x N_DIAG``) and returns
+        the status, as :meth:`evaluate` does in one call.
+
+        The arrays are the simulation's own, not copies: what a run writes into them (the
+        shafts' authority, the drives' torques) is what the next call sees.
+        """
+        return self._args
+
     def evaluate(self, state: np.ndarray, t: float = 0.0) -> tuple[np.ndarray, np.ndarray, int]:
         """(dstate, per-wheel diagnostics, status) at one state: for tests and equilibrium."""
         dstate = np.zeros(self.n_state)
