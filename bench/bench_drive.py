@@ -16,10 +16,11 @@ writes the numbers to a file.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
+import sys
 import time
+from pathlib import Path
 
 import numba
 import numpy as np
@@ -29,7 +30,11 @@ from tramdyn.drive.dcs import DriveLayout, drive_derivatives, steady_drive_state
 from tramdyn.drive.edcs import EdcsBuffers, edcs_update
 from tramdyn.drive.escs import drive_system_derivatives, escs_references
 from tramdyn.drive.parameters import load_drive
-from tramdyn.io import write_text_atomic
+
+if __package__ in (None, ""):  # run as a script: the repository root holds the bench package
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from bench.report import write_json  # noqa: E402
 
 N_WHEELS, N_AXLES, N_BOGIES = 16, 8, 4
 STEP = 1.0 / 3000.0
@@ -152,7 +157,7 @@ def main() -> None:
             "repeats": repeats,
             "ns_per_call": {name: round(ns, 1) for name, (ns, _) in results.items()},
         }
-        write_text_atomic(options.json, json.dumps(payload, indent=2) + "\n")
+        write_json(options.json, payload)
 
 
 if __name__ == "__main__":

@@ -13,26 +13,18 @@ static-equilibrium set-up reported apart), steps, the cost per step and per righ
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import platform
+import sys
 import time
 from pathlib import Path
 
 from tramdyn.scenarios.build import build_simulation
 from tramdyn.scenarios.schema import load_scenario
 
+if __package__ in (None, ""):  # run as a script: the repository root holds the bench package
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-def machine() -> str:
-    name = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                name = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return f"{name}, {os.cpu_count()} cores, {platform.system()}"
+from bench.report import RESULTS, machine_summary, write_json  # noqa: E402
 
 
 def measure(preset: str, vehicle: str, mode: str, duration: float) -> dict:
@@ -72,7 +64,7 @@ def measure(preset: str, vehicle: str, mode: str, duration: float) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--duration", type=float, default=10.0)
-    parser.add_argument("--json", type=Path, default=Path("bench/results/engine.json"))
+    parser.add_argument("--json", type=Path, default=RESULTS / "engine.json")
     args = parser.parse_args()
     rows = []
     cases = [
@@ -94,9 +86,8 @@ def main() -> None:
             f" {r['status']}",
             flush=True,
         )
-    report = {"machine": machine(), "python": platform.python_version(), "runs": rows}
-    args.json.parent.mkdir(parents=True, exist_ok=True)
-    args.json.write_text(json.dumps(report, indent=2))
+    report = {"machine": machine_summary(), "python": platform.python_version(), "runs": rows}
+    write_json(args.json, report)
 
 
 if __name__ == "__main__":

@@ -15,9 +15,9 @@ bench/results/patch.json.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
+import sys
 import time
 from pathlib import Path
 
@@ -29,7 +29,11 @@ from tramdyn.contact.creep_force import CREEP_LAW_FASTSIM, CREEP_LAW_SHE, patch_
 from tramdyn.contact.creepage import SIDE_LEFT, patch_creepages
 from tramdyn.contact.hertz import combined_modulus, hertz_from_penetration
 from tramdyn.contact.kalker import kalker_coefficients
-from tramdyn.io import write_text_atomic
+
+if __package__ in (None, ""):  # run as a script: the repository root holds the bench package
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from bench.report import RESULTS, write_json  # noqa: E402
 
 G, NU, MU, SPEED = 82e9, 0.28, 0.3, 10.0
 E_STAR = combined_modulus(G, NU)
@@ -64,9 +68,10 @@ def loop_creepage(n: int) -> float:
     total = 0.0
     for i in range(n):
         d = 1e-6 * (i % 7)
+        # contact point 0.75 m lateral, no longitudinal lead (the wheel's vertical plane)
         xi, eta, phi = patch_creepages(
-            SPEED, 0.01, 0.0, 1e-3, 0.0, 2e-3 + d, 0.05, SPEED / 0.46, 0.75, 0.46, 0.0, 0.0,
-            0.025, SIDE_LEFT,
+            SPEED, 0.01, 0.0, 1e-3, 0.0, 2e-3 + d, 0.05, SPEED / 0.46, 0.0, 0.75, 0.46, 0.0,
+            0.0, 0.025, SIDE_LEFT,
         )  # fmt: skip
         total += xi + eta + phi
     return total
@@ -82,8 +87,8 @@ def loop_wheel_three_patches(n: int) -> float:
             gamma = 0.025 + 0.5 * k
             force, a, b = hertz_from_penetration(A_CURV, B_CURV * (1 + k), 4e-5 + d, E_STAR)
             xi, eta, phi = patch_creepages(
-                SPEED, 0.01, 0.0, 1e-3, 0.0, 2e-3, 0.05, SPEED / 0.46, 0.75, 0.46 + 0.01 * k,
-                0.0, 0.0, gamma, SIDE_LEFT,
+                SPEED, 0.01, 0.0, 1e-3, 0.0, 2e-3, 0.05, SPEED / 0.46, 0.0, 0.75,
+                0.46 + 0.01 * k, 0.0, 0.0, gamma, SIDE_LEFT,
             )  # fmt: skip
             fx, fy, mz, p = patch_creep_forces(
                 CREEP_LAW_SHE, force, a, b, xi, eta, phi, MU, G, NU, SPEED
@@ -107,7 +112,7 @@ def _time(func, args_first, args_run, n_calls, repeats):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer calls (smoke run)")
-    parser.add_argument("--out", default=str(Path(__file__).parent / "results" / "patch.json"))
+    parser.add_argument("--out", type=Path, default=RESULTS / "patch.json")
     args = parser.parse_args()
     scale = 0.01 if args.quick else 1.0
     n_cheap = int(2_000_000 * scale) or 1
@@ -146,7 +151,7 @@ def main() -> None:
         "cpu_count": os.cpu_count(),
         "results": rows,
     }
-    write_text_atomic(args.out, json.dumps(result, indent=2) + "\n")
+    write_json(args.out, result)
     print(f"written {args.out}")
 
 

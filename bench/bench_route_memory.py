@@ -35,8 +35,11 @@ from pathlib import Path
 
 import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
-RESULTS = ROOT / "bench" / "results"
+if __package__ in (None, ""):  # run as a script: the repository root holds the bench package
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from bench.report import RESULTS, ROOT, git_output, table, write_json  # noqa: E402
+
 LINE = ROOT / "src" / "tramdyn" / "scenarios" / "presets" / "line.yaml"
 #: simulated seconds per stretch of the cost-along-the-run table
 STRETCH = 100.0
@@ -155,10 +158,6 @@ def stretches(log: list) -> list[dict]:
     return rows
 
 
-def load_average() -> float:
-    return os.getloadavg()[0]
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--km", type=float, default=10.0)
@@ -178,13 +177,12 @@ def main() -> None:
         # compile or load the kernels, build the tables: the short run's child does it first
         # (the numba and geometry caches are on disk), so neither run measured compiles
         run_child(path, folder / "warm.nc", "1", folder / "warm.json")
-        load_start = load_average()
+        load_start = os.getloadavg()[0]
         started = datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
         short = run_child(path, folder / "short.nc", f"{args.short:g}", folder / "short.json")
         long = run_child(path, folder / "long.nc", "full", folder / "long.json")
-        load_end = load_average()
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
-                            capture_output=True, text=True).stdout.strip()
+        load_end = os.getloadavg()[0]
+    commit = git_output("rev-parse", "--short", "HEAD")
     result = {
         "measured": started, "commit": commit, "load_average": [load_start, load_end],
         "command": "python bench/bench_route_memory.py " + " ".join(sys.argv[1:]),
@@ -193,29 +191,35 @@ def main() -> None:
         "stops": len(scenario["drive"]["speed_profile"]["stops"]),
         "short": short, "long": long,
     }
-    RESULTS.mkdir(parents=True, exist_ok=True)
-    (RESULTS / f"route_memory_{args.mode}.json").write_text(json.dumps(result, indent=2) + "\n")
-    print(table(result))
+    write_json(RESULTS / f"route_memory_{args.mode}.json", result)
+    print(markdown(result))
 
 
-def table(result: dict) -> str:
+#: the columns of the table of runs
+HEADER = ["run", "simulated s", "distance m", "status", "peak RSS MB", "file MB",
+          "stepping wall s", "simulated s per wall s", "µs per step",
+          "records in memory without streaming, MB"]
+
+
+def run_row(name: str, r: dict) -> list[str]:
+    return [name, f"{r['simulated_s']:.1f}", f"{r['distance_m']:.0f}", r["status"],
+            f"{r['max_rss_MB']:.0f}", f"{r['file_MB']:.1f}", f"{r['stepping_wall_s']:.1f}",
+            f"{r['simulated_per_wall']:.2f}", f"{r['us_per_step']:.0f}",
+            f"{r['in_memory_records_MB']:.0f}"]
+
+
+def markdown(result: dict) -> str:
+    """The measurement line, the table of the two runs, the EDCS events and the cost along
+    the long run (docs/routes.md shows it)."""
     lines = [
         f"_Measured {result['measured']}, commit {result['commit']}, load average "
         f"{result['load_average'][0]:.2f} at start, {result['load_average'][1]:.2f} at end "
         f"(shared 2-core machine, one run each); `{result['command']}`; "
         f"{result['vehicle']}, `{result.get('mode', 'irw')}`._",
         "",
-        "| run | simulated s | distance m | status | peak RSS MB | file MB | stepping wall s "
-        "| simulated s per wall s | µs per step | records in memory without streaming, MB |",
-        "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for name in ("short", "long"):
-        r = result[name]
-        lines.append(
-            f"| {name} | {r['simulated_s']:.1f} | {r['distance_m']:.0f} | {r['status']} | "
-            f"{r['max_rss_MB']:.0f} | {r['file_MB']:.1f} | {r['stepping_wall_s']:.1f} | "
-            f"{r['simulated_per_wall']:.2f} | {r['us_per_step']:.0f} | "
-            f"{r['in_memory_records_MB']:.0f} |")
+    rows = [run_row(name, result[name]) for name in ("short", "long")]
+    lines += table(HEADER, rows)[:-1]  # without the table's blank line: the next part adds it
     if result.get("mode") == "edcs":
         lines += ["", "EDCS events: " + ", ".join(
             f"{name} {result[name]['edcs_events']} (lost {result[name]['edcs_events_lost']})"

@@ -44,7 +44,10 @@ import textwrap
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+if __package__ in (None, ""):  # run as a script: the repository root holds the bench package
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from bench.report import RESULTS, ROOT, git_state, machine_summary, write_json  # noqa: E402
 
 STUDY = """
 name: bench-16
@@ -192,17 +195,6 @@ def parallel_capacity() -> float:
     return 2.0 * one / spin(2)
 
 
-def machine() -> str:
-    name = platform.processor() or platform.machine()
-    cpuinfo = Path("/proc/cpuinfo")
-    if cpuinfo.exists():
-        for line in cpuinfo.read_text().splitlines():
-            if line.startswith("model name"):
-                name = line.split(":", 1)[1].strip()
-                break
-    return f"{name}, {os.cpu_count()} cores, {platform.system()}"
-
-
 def _load() -> list[float]:
     path = Path("/proc/loadavg")
     return [float(v) for v in path.read_text().split()[:3]] if path.exists() else []
@@ -273,22 +265,25 @@ def served(cache: Path, source: Path, study: Path, base: Path, workers: int) -> 
             "case_seconds": [row["wall_time_s"] for row in rows]}
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--duration", type=float, default=8.0, help="simulated time per case [s]")
-    parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--json", type=Path, default=ROOT / "bench" / "results" / "sweep.json")
-    parser.add_argument("--skip-cold", action="store_true", help="leave out the cold state")
-    args = parser.parse_args()
+def two_plain_processes(study: Path, base: Path, shared: Path, source: Path) -> dict:
+    """The cases split over two plain processes (no Dask), loaded first and started at once."""
+    signals = base / "signals"
+    signals.mkdir()
+    pair = [subprocess.Popen([sys.executable, "-c", textwrap.dedent(HALF), str(study), str(i),
+                              str(signals)], stdout=subprocess.PIPE, text=True,
+                             env=_env(shared, source)) for i in (0, 1)]
+    while not all((signals / f"ready{i}").exists() for i in (0, 1)):
+        time.sleep(0.01)
+    (signals / "go").write_text("")
+    halves = [json.loads(process.communicate()[0].strip().splitlines()[-1])
+              for process in pair]
+    return {"halves": halves, "statuses": [s for h in halves for s in h["statuses"]]}
+
+
+def measure(args) -> dict[str, dict]:
+    """Every run of the benchmark, each in fresh processes on a copy of the package."""
     workers = str(args.workers)
-    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
-                            capture_output=True, text=True).stdout.strip()
-    # edits to the package not yet committed (the copy measured holds them), at the start
-    edited = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "src/tramdyn"],
-                            capture_output=True, text=True).stdout.split("\n")
-    edited = sorted(line[3:] for line in edited if line.strip())
     runs: dict[str, dict] = {}
-    capacity_before = parallel_capacity()
     with tempfile.TemporaryDirectory(prefix="bench-sweep-") as folder:
         base = Path(folder)
         source = base / "src"
@@ -328,34 +323,29 @@ def main() -> None:
         runs["cli_one_after_another"] = _run(CLI_LOOP, shared, source, str(study),
                                              str(base / "cli"))
         runs["sweep_served"] = served(shared, source, study, base, args.workers)
-        signals = base / "signals"
-        signals.mkdir()
-        pair = [subprocess.Popen([sys.executable, "-c", textwrap.dedent(HALF), str(study), str(i),
-                                  str(signals)], stdout=subprocess.PIPE, text=True,
-                                 env=_env(shared, source)) for i in (0, 1)]
-        while not all((signals / f"ready{i}").exists() for i in (0, 1)):
-            time.sleep(0.01)
-        (signals / "go").write_text("")
-        halves = [json.loads(process.communicate()[0].strip().splitlines()[-1])
-                  for process in pair]
-        runs["two_plain_processes_loaded"] = {
-            "halves": halves, "statuses": [s for h in halves for s in h["statuses"]],
-        }
-    capacity_after = parallel_capacity()
+        runs["two_plain_processes_loaded"] = two_plain_processes(study, base, shared, source)
+    return runs
+
+
+def check_runs(runs: dict[str, dict]) -> None:
     for name, run in runs.items():
         assert set(run["statuses"]) == {"ok"}, (name, run["statuses"])
         assert len(run["statuses"]) == (32 if name.startswith("sequential") else 16), name
-    cold = {} if args.skip_cold else {
+
+
+def ratio(sweep: float, sequential: float) -> float:
+    return sweep / sequential
+
+
+def state_figures(runs: dict[str, dict], skip_cold: bool) -> dict:
+    """Wall times of the sweep and of the cases one after another, per state of the cache."""
+    cold = {} if skip_cold else {
         "cold": {
             "sequential_s": runs["sequential_cold"]["seconds"],
             "sweep_s": runs["sweep_cold"]["seconds"],
             "sweep_no_warm_up_s": runs["sweep_cold_no_warm_up"]["seconds"],
         },
     }
-
-    def ratio(sweep: float, sequential: float) -> float:
-        return sweep / sequential
-
     figures = {
         **cold,
         "cached": {
@@ -375,6 +365,10 @@ def main() -> None:
         "sweep_s": runs["sweep_served"]["seconds"],
     }
     figures["cached"]["cli_one_after_another_s"] = runs["cli_one_after_another"]["seconds"]
+    return figures
+
+
+def add_ratios(figures: dict) -> None:
     figures["cached"]["ratio_to_cli_one_after_another"] = ratio(
         figures["cached"]["sweep_s"], figures["cached"]["cli_one_after_another_s"])
     figures["loaded"]["ratio_two_plain_processes"] = ratio(
@@ -385,9 +379,12 @@ def main() -> None:
             if f"sweep_{other}_s" in values:
                 values[f"ratio_{other}"] = ratio(values[f"sweep_{other}_s"],
                                                  values["sequential_s"])
-    # the work inside the cases (on the workers, or the 16 cases of the first pass) and what
-    # each side spends outside it: imports, numba, cluster start and stop, table and files
-    # (the first cold case holds the compilation: no such figure for cold)
+
+
+def add_case_work(figures: dict, runs: dict[str, dict]) -> None:
+    """The work inside the cases (on the workers, or the 16 cases of the first pass) and what
+    each side spends outside it: imports, numba, cluster start and stop, table and files (the
+    first cold case holds the compilation: no such figure for cold)."""
     figures["cached"]["sequential_case_work_s"] = sum(
         runs["sequential_cached"]["case_seconds"][:16])
     figures["loaded"]["sequential_case_work_s"] = sum(
@@ -403,11 +400,51 @@ def main() -> None:
     for state in [name for name in ("cold", "cached") if name in figures]:
         figures[state]["sweep_start_s"] = runs[f"sweep_{state}"]["start_s"]
         figures[state]["sweep_warm_up_s"] = runs[f"sweep_{state}"]["warm_up_s"]
+
+
+def figures_of(runs: dict[str, dict], skip_cold: bool) -> dict:
+    figures = state_figures(runs, skip_cold)
+    add_ratios(figures)
+    add_case_work(figures, runs)
+    return figures
+
+
+def state_line(state: str, values: dict) -> str:
+    line = (f"  {state:7s}: one after another {values['sequential_s']:.1f} s, sweep "
+            f"{values['sweep_s']:.1f} s, ratio {values['ratio']:.2f}")
+    for other, label in (("no_warm_up", "without"), ("forced_warm_up", "with")):
+        if f"sweep_{other}_s" in values:
+            line += (f" ({label} the client warm-up {values[f'sweep_{other}_s']:.1f} s, "
+                     f"{values[f'ratio_{other}']:.2f})")
+    if "cli_one_after_another_s" in values:
+        line += (f" (one `tramdyn run` per case: {values['cli_one_after_another_s']:.1f} s, "
+                 f"sweep / that {values['ratio_to_cli_one_after_another']:.2f})")
+    if "two_plain_processes_s" in values:
+        line += (f" (two plain processes, 8 cases each, no Dask: "
+                 f"{values['two_plain_processes_s']:.1f} s, "
+                 f"{values['ratio_two_plain_processes']:.2f})")
+    return line
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=8.0, help="simulated time per case [s]")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--json", type=Path, default=RESULTS / "sweep.json")
+    parser.add_argument("--skip-cold", action="store_true", help="leave out the cold state")
+    args = parser.parse_args()
+    # edits to the package not yet committed (the copy measured holds them), at the start
+    state = git_state(ROOT, "src/tramdyn")
+    capacity_before = parallel_capacity()
+    runs = measure(args)
+    capacity_after = parallel_capacity()
+    check_runs(runs)
+    figures = figures_of(runs, args.skip_cold)
     report = {
         "date": time.strftime("%Y-%m-%d %H:%M"),
-        "commit": commit or None,
-        "uncommitted_package_files": edited,
-        "machine": machine(),
+        "commit": state["commit"],
+        "uncommitted_package_files": sorted(state["modified_sources"]),
+        "machine": machine_summary(),
         "python": platform.python_version(),
         "study": {"cases": 16, "vehicle": "module-a", "base": "edcs",
                   "simulated_s_per_case": args.duration, "workers": args.workers},
@@ -416,25 +453,11 @@ def main() -> None:
         "figures": figures,
         "runs": runs,
     }
-    args.json.parent.mkdir(parents=True, exist_ok=True)
-    args.json.write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
+    write_json(args.json, report)
     print(f"16 cases of module-a, edcs preset, {args.duration:g} s simulated each, "
-          f"{args.workers} workers; {machine()}")
-    for state, values in figures.items():
-        line = (f"  {state:7s}: one after another {values['sequential_s']:.1f} s, sweep "
-                f"{values['sweep_s']:.1f} s, ratio {values['ratio']:.2f}")
-        for other, label in (("no_warm_up", "without"), ("forced_warm_up", "with")):
-            if f"sweep_{other}_s" in values:
-                line += (f" ({label} the client warm-up {values[f'sweep_{other}_s']:.1f} s, "
-                         f"{values[f'ratio_{other}']:.2f})")
-        if "cli_one_after_another_s" in values:
-            line += (f" (one `tramdyn run` per case: {values['cli_one_after_another_s']:.1f} s, "
-                     f"sweep / that {values['ratio_to_cli_one_after_another']:.2f})")
-        if "two_plain_processes_s" in values:
-            line += (f" (two plain processes, 8 cases each, no Dask: "
-                     f"{values['two_plain_processes_s']:.1f} s, "
-                     f"{values['ratio_two_plain_processes']:.2f})")
-        print(line)
+          f"{args.workers} workers; {machine_summary()}")
+    for name, values in figures.items():
+        print(state_line(name, values))
     print(f"  target <= 0.6; two processes ran {capacity_before:.2f} and {capacity_after:.2f} "
           "times as fast as one, before and after (2.0: both cores free); written "
           f"{args.json}")

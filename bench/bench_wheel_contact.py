@@ -11,8 +11,8 @@ per call is the best of several repetitions.
 from __future__ import annotations
 
 import argparse
-import json
 import platform
+import sys
 import time
 from pathlib import Path
 
@@ -24,6 +24,11 @@ from tramdyn.contact.geometry import ContactGeometry, GridSetup, TrackSetup, Whe
 from tramdyn.contact.hertz import combined_modulus
 from tramdyn.contact.wheel import wheel_contact, work_arrays
 from tramdyn.profiles.library import load_profile
+
+if __package__ in (None, ""):  # run as a script: the repository root holds the bench package
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from bench.report import RESULTS, machine_summary, write_json  # noqa: E402
 
 
 @numba.njit(cache=True)
@@ -113,7 +118,7 @@ def run(calls: int) -> dict:
         results[name] = {"calls": n, "ns_per_call": 1e9 * best / n, "first_call_s": first}
     return {
         "benchmark": "wheel_contact (lookup + multi-Hertz normal + creepages + creep forces)",
-        "machine": f"{platform.processor() or platform.machine()}, {platform.system()}",
+        "machine": machine_summary(),
         "python": platform.python_version(),
         "numba": numba.__version__,
         "table_build_s": geometry.build_time_s,
@@ -124,7 +129,7 @@ def run(calls: int) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--calls", type=int, default=2_000_000)
-    parser.add_argument("--json", type=Path, default=Path("bench/results/wheel_contact.json"))
+    parser.add_argument("--json", type=Path, default=RESULTS / "wheel_contact.json")
     args = parser.parse_args()
     report = run(args.calls)
     print(f"{'creep law':<10} {'calls':>10} {'ns/call':>10} {'first call [s]':>15}")
@@ -134,8 +139,7 @@ def main() -> None:
             f"{row['first_call_s']:>15.2f}"
         )
     print(f"table build (two wheels): {report['table_build_s']:.3f} s")
-    args.json.parent.mkdir(parents=True, exist_ok=True)
-    args.json.write_text(json.dumps(report, indent=2))
+    write_json(args.json, report)
 
 
 if __name__ == "__main__":

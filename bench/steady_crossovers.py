@@ -1,8 +1,9 @@
 """Figure 5 crossovers of one vehicle data set: the steady-curve runs of
-``tramdyn.analysis.reproduce`` (preset ``curve`` with the overrides of ``_steady_runs``: lateral
-acceleration 0.5 m/s^2, 2 m approach, 8 s, means over the last 2 s) for solid axles and IRW at
-radii 25-500 m, then ``crossover_radius`` of the front-outer lateral force and of B1's
-frictional power. The track is smooth, so one run per radius and mode is the whole answer.
+``tramdyn.analysis.reproduce`` (preset ``curve`` with the overrides of
+``tramdyn.analysis.runs.steady_overrides``: lateral acceleration 0.5 m/s^2, 2 m approach, 8 s,
+means over the last 2 s) for solid axles and IRW at radii 25-500 m, then ``crossover_radius``
+of the front-outer lateral force and of B1's frictional power. The track is smooth, so one run
+per radius and mode is the whole answer.
 
     PYTHONPATH=src python bench/steady_crossovers.py tram35 [--radii 25 50 ...] [--json out.json]
 
@@ -14,31 +15,27 @@ VEHICLE is a parameter set name or a YAML file (e.g. a copy of tram35.yaml with 
 from __future__ import annotations
 
 import argparse
-import json
-import math
+import sys
+from pathlib import Path
 
 import numpy as np
 
 from tramdyn.analysis import reproduce as rp
+from tramdyn.analysis.runs import steady_overrides
 from tramdyn.scenarios.build import build_simulation
 from tramdyn.scenarios.schema import load_scenario
 
-RADII = (25.0, 50.0, 75.0, 100.0, 150.0, 200.0, 250.0, 300.0, 350.0, 400.0, 450.0, 500.0)
+if __package__ in (None, ""):  # run as a script: the repository root holds the bench package
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from bench.report import write_json  # noqa: E402
+
+RADII = rp.STEADY_RADII
 
 
-def steady_overrides(mode: str, radius: float, vehicle: str) -> list[str]:
-    """The overrides of ``tramdyn.analysis.runs._steady_runs`` for one run, on ``vehicle``."""
-    speed = math.sqrt(rp.STEADY_ACCELERATION * radius)
-    length = max(200.0, speed * rp.STEADY_DURATION + 60.0)
-    return [
-        f"drive.mode={mode}",
-        f"track.curve.radius={radius}",
-        f"track.curve.length={length}",
-        f"track.approach={rp.STEADY_APPROACH}",
-        f"speed={speed!r}",
-        f"duration={rp.STEADY_DURATION}",
-        f"vehicle.name={vehicle}",
-    ]
+def run_overrides(mode: str, radius: float, vehicle: str) -> list[str]:
+    """The reproduction's overrides of one Fig. 5 run, on ``vehicle``."""
+    return [*steady_overrides(mode, radius), f"vehicle.name={vehicle}"]
 
 
 def main() -> None:
@@ -52,7 +49,7 @@ def main() -> None:
         rows = []
         for radius in args.radii:
             data = build_simulation(
-                load_scenario("curve", steady_overrides(mode, radius, args.vehicle))
+                load_scenario("curve", run_overrides(mode, radius, args.vehicle))
             ).run()
             force, power = rp.steady_state(data)
             rows.append((force, power))
@@ -68,8 +65,7 @@ def main() -> None:
     print(f"force crossover {result['force_crossover_radius_m']} m, "
           f"power crossover {result['power_crossover_radius_m']} m")
     if args.json:
-        with open(args.json, "w", encoding="utf-8") as handle:
-            json.dump(result, handle, indent=1)
+        write_json(Path(args.json), result, indent=1)
 
 
 if __name__ == "__main__":
