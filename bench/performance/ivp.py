@@ -238,9 +238,9 @@ def document(section: dict | None) -> list[str]:
         return not_measured(heading, NAME)
     lines = [
         heading, "", measured_line(section), "",
-        f"The numba right-hand side `tramdyn.sim.rhs.rhs` with the simulation's own arguments "
-        f"(`Simulation._args`), called from Python by `scipy.integrate.solve_ivp`, over the "
-        f"first {section['window_s']:g} s of the `{PRESET}` case from the static equilibrium. "
+        "The numba right-hand side `tramdyn.sim.rhs.rhs` with the simulation's own arguments "
+        "(`Simulation.rhs_arguments`), called from Python by `scipy.integrate.solve_ivp`, over "
+        f"the first {section['window_s']:g} s of the `{PRESET}` case from the static equilibrium. "
         "The EDCS switching runs in tramdyn's step loop, not in the RHS: here the shaft "
         "authority stays as at t = 0 (on). tramdyn's own integrators run the same window "
         "with `drive.mode=escs` (the same drive with the shaft always on; the script checks "

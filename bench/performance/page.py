@@ -87,9 +87,9 @@ def targets_part(report: dict) -> list[str]:
     lines = ["## Targets (issues 8 and 19)", ""]
     lines += table(["target", "wanted", "measured", "result", "note"], rows)
     return lines + [
-        "Pass/fail is computed from the numbers below by `targets()` in the script. The "
-        "real-time targets use the median of the repeats and the engine's default "
-        "integrator; 'linear' means a linear least-squares fit with R² ≥ "
+        "Pass/fail is computed from the numbers below by each section's `targets()` "
+        "(bench/performance/). The real-time targets use the median of the repeats and the "
+        "engine's default integrator; 'linear' means a linear least-squares fit with R² ≥ "
         f"{LINEAR_R2}; the solve_ivp target is our reading of 'the ratio': tramdyn's "
         "integrator must be faster than each solve_ivp method.", ""]
 
