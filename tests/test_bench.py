@@ -9,6 +9,7 @@ import json
 import subprocess
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 
@@ -17,10 +18,11 @@ if str(ROOT) not in sys.path:  # bench/ is a package at the repository root, not
     sys.path.insert(0, str(ROOT))
 
 from bench import report  # noqa: E402
-from bench.performance import common, ivp, page, scaling, sections  # noqa: E402
+from bench.performance import cli, common, ivp, page, scaling, sections  # noqa: E402
 from bench.performance.targets import targets, verdict  # noqa: E402
 
-MACHINE = {"cpu_model": "Test CPU", "cores_online": 2, "pinned_core": 1, "commit": "abc1234",
+MACHINE = {"cpu_model": "Test CPU", "cores_online": 2, "pinned_core": 1, "cores_allowed": [0, 1],
+           "commit": "abc1234",
            "modified_sources": [], "system": "Linux 6", "python": "3.11.0", "numpy": "2",
            "scipy": "1", "numba": "0.6"}
 
@@ -237,6 +239,52 @@ def test_sections_are_registered_in_order_with_their_parts():
     changed = copy.deepcopy(fake_report())
     changed["sections"]["realtime"]["rows"][1]["realtime_factor_median"] = 151.0
     assert verdicts(changed)["single module (module-a), edcs 15 s, warm, one core"] == "pass"
+
+
+def test_a_run_merges_its_sections_into_the_json_and_keeps_a_failed_ones(tmp_path,
+                                                                         monkeypatch):
+    """The command's orchestration with made-up sections: a measured section replaces its
+    entry (stamped with when, where and how), a failing one keeps its previous results and
+    makes the command fail, the page is written from the merged JSON."""
+    previous = fake_report()
+    json_path, doc = tmp_path / "performance.json", tmp_path / "performance.md"
+    report.write_json(json_path, previous)
+    measured = {k: v for k, v in previous["sections"]["realtime"].items()
+                if k in ("duration_s", "repeat", "default_method", "rows")}
+    measured["rows"] = [realtime_row("tram35", 29.0), realtime_row("module-a", 155.0)]
+
+    def broken(options):
+        raise ValueError("no such layout")
+
+    monkeypatch.setitem(sections.SECTIONS, "realtime",
+                        SimpleNamespace(measure=lambda options: copy.deepcopy(measured)))
+    monkeypatch.setitem(sections.SECTIONS, "scaling", SimpleNamespace(measure=broken))
+    argv = ["--realtime", "--scaling", "--docs", "--json", str(json_path), "--doc", str(doc)]
+    with pytest.raises(SystemExit, match="failed sections: scaling"):
+        cli.measure_and_report(cli.parse(argv), argv, lambda: MACHINE)
+    merged = report.read_json(json_path)
+    realtime = merged["sections"]["realtime"]
+    assert realtime["rows"] == measured["rows"] and realtime["machine"] == MACHINE
+    assert realtime["command"] == "python bench/bench_performance.py " + " ".join(argv)
+    assert realtime["quick"] is False and realtime["section_wall_s"] >= 0.0
+    for name in ("scaling", "accuracy", "ivp", "startup", "memory", "kernels"):
+        assert merged["sections"][name] == previous["sections"][name]
+    text = doc.read_text(encoding="utf-8")
+    assert "| full tram (tram35), edcs 15 s, warm, one core | >= 30x real time (median) | " \
+        "29.00x median, 30.00x best (ros2) | **fail** |" in text
+    assert "| single module (module-a), edcs 15 s, warm, one core | >= 150x real time " \
+        "(median) | 155.00x median, 156.00x best (ros2) | pass |" in text
+
+
+def test_the_start_up_child_runs_without_pinning(monkeypatch):
+    """Section e's instrumented child is this command with ``--child-startup OUT``: it runs
+    the child's steps, not the sections, and leaves the affinity it inherited."""
+    calls = []
+    monkeypatch.setattr(cli, "child_startup", calls.append)
+    monkeypatch.setattr(cli, "pin_to_one_core", lambda cpu: pytest.fail("pinned"))
+    cli.main(["--child-startup", "out.nc"])
+    assert calls == ["out.nc"]
+    assert cli.parse([]).child_startup is None
 
 
 @pytest.mark.parametrize("command", [["bench/bench_performance.py"], ["-m", "bench.performance"]])

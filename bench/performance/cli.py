@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import bench.performance
@@ -126,25 +127,22 @@ def print_targets(report: dict) -> None:
               f"{t['target']}) {t['note']}")
 
 
-def main(argv: list[str] | None = None) -> None:
-    options = parse(argv)
-    if options.child_startup:  # child of section e: no pinning of its own (inherited)
-        child_startup(options.child_startup)
-        return
-    assert "numba" not in sys.modules, "numba imported before the thread settings"
-    core, allowed = pin_to_one_core(options.cpu)
+def measure_and_report(options, argv: list[str], machine_of: Callable[[], dict]) -> None:
+    """Run the chosen sections (``machine_of()``: the machine and checkout they record), merge
+    each into the JSON as it ends, then the page and the targets."""
     chosen = chosen_sections(options)
     report = read_json(options.json)
     report.setdefault("sections", {})
+    info = None
     if chosen:
-        info = machine(core, allowed)
+        info = machine_of()
         report["machine"] = info
-        print(f"{info['cpu_model']}, pinned to core {core} of {allowed}, load "
-              f"{load_average()}, commit {info['commit']}"
+        print(f"{info['cpu_model']}, pinned to core {info['pinned_core']} of "
+              f"{info['cores_allowed']}, load {load_average()}, commit {info['commit']}"
               f"{' (modified sources)' if info['modified_sources'] else ''}")
     failed = []
     for name in chosen:
-        result = run_section(name, options, info, sys.argv[1:] if argv is None else argv)
+        result = run_section(name, options, info, argv)
         if result is None:
             failed.append(name)
             continue
@@ -158,3 +156,14 @@ def main(argv: list[str] | None = None) -> None:
         print_targets(report)
     if failed:
         raise SystemExit(f"failed sections: {', '.join(failed)}")
+
+
+def main(argv: list[str] | None = None) -> None:
+    options = parse(argv)
+    if options.child_startup:  # child of section e: no pinning of its own (inherited)
+        child_startup(options.child_startup)
+        return
+    assert "numba" not in sys.modules, "numba imported before the thread settings"
+    core, allowed = pin_to_one_core(options.cpu)
+    measure_and_report(options, sys.argv[1:] if argv is None else argv,
+                       lambda: machine(core, allowed))
