@@ -30,6 +30,7 @@ from tramdyn.sim.frames import (
     F_X,
     F_Y,
 )
+from tramdyn.sim.inline import inline_kernel
 from tramdyn.vehicle.model import (
     DOF_PITCH,
     DOF_ROLL,
@@ -99,7 +100,7 @@ def add_force(b, fx_world, fy_world, fz, rx, ry, pz, frames, force, moment):
     moment[b, 2] += rx * fy - ry * fx
 
 
-@kernel
+@inline_kernel
 def rotational_element(e, i, j, elements, q, v, frames, moment):
     """Rotational spring-damper between bodies i and j on their relative roll (with the
     cants), pitch and yaw (with the headings): +M on i, −M on j."""
@@ -123,7 +124,7 @@ def rotational_element(e, i, j, elements, q, v, frames, moment):
     moment[j, 2] -= m_yaw
 
 
-@kernel
+@inline_kernel
 def rotational_to_ground(e, i, elements, q, frames, moment):
     """Rotational spring-damper between body i and its track frame: on i's rotations
     relative to the frame."""
@@ -133,7 +134,7 @@ def rotational_to_ground(e, i, elements, q, frames, moment):
         moment[i, k] -= elements.stiffness[e, k] * rel + elements.damping[e, k] * rate
 
 
-@kernel
+@inline_kernel
 def element_axes(i, j, fj, frames):
     """(cos, sin) of the element's plan-view axes: the bisector of the two bodies'
     orientations (heading + yaw); ``fj`` the frame of j (i's for the ground, j < 0)."""
@@ -150,7 +151,7 @@ def element_axes(i, j, fj, frames):
     return ce, se
 
 
-@kernel
+@inline_kernel
 def translational_element(e, i, j, elements, body_x0, q, frames, V, force, moment):
     """Spring-damper (three directions) or lateral bump stop between attachment points of
     bodies i and j (j < 0: the track frame of i), in the element's axes
@@ -199,7 +200,7 @@ def translational_element(e, i, j, elements, body_x0, q, frames, V, force, momen
         add_force(j, -fxw, -fyw, -f_z, rxj, ryj, pjz, frames, force, moment)
 
 
-@kernel
+@inline_kernel
 def suspension_forces(elements, body_x0, q, v, frames, V, force, moment):
     """Add every element's forces and moments, in the elements' order."""
     for e in range(elements.kind.size):

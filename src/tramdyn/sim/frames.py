@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 from tramdyn.kernel import kernel
+from tramdyn.sim.inline import inline_kernel
 from tramdyn.track.layout import track_state
 from tramdyn.vehicle.model import (
     BODY_AXLE,
@@ -93,7 +94,7 @@ def frame_rates(b, V, q, v, is_axle, reference_height, frames):
     frames[b, F_DYAW] = v[o + DOF_YAW] - rate_z
 
 
-@kernel
+@inline_kernel
 def fill_frames(s_vehicle, V, q, v, body_kind, body_x0, body_cg, track_arrays, frames):
     """Every row of ``frames``: the track frame of each body at s + x0 and its rates."""
     for b in range(body_kind.size):

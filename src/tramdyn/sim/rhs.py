@@ -64,6 +64,7 @@ from tramdyn.sim.frames import (  # noqa: F401 (F_*, N_FRAME_COLUMNS: the frames
     frame_rates,
     rest_velocities,
 )
+from tramdyn.sim.inline import inline_kernel
 from tramdyn.track.irregularity import interpolate_row, interpolate_row_slope
 from tramdyn.vehicle.model import (
     BODY_AXLE,
@@ -148,7 +149,7 @@ Drives = namedtuple(
 Wheels = namedtuple("Wheels", "speed torque_reference torque_request torque_motor")
 
 
-@kernel
+@inline_kernel
 def state_layout(n_bodies, n_spin):
     """The :class:`StateLayout` of a vehicle of ``n_bodies`` bodies and ``n_spin`` spins."""
     spins = 12 * n_bodies
@@ -156,7 +157,7 @@ def state_layout(n_bodies, n_spin):
                        spins + n_spin + 2)
 
 
-@kernel
+@inline_kernel
 def motor_energy_rates(w, wheel_speed, torque_reference, torque_motor, drive_state, drives,
                        n_wheels, dstate, diagnostics):
     """Rates of motor w's three energy states (E_*) and its electrical power and copper loss
@@ -174,7 +175,7 @@ def motor_energy_rates(w, wheel_speed, torque_reference, torque_motor, drive_sta
     diagnostics[w, D_COPPER_LOSS] = copper
 
 
-@kernel
+@inline_kernel
 def wheel_torques(t, s_vehicle, state, dstate, spin, axles, drives, program, wheels,
                   diagnostics):
     """The wheels' torques: the driver's program through the drives and the electric shaft
@@ -205,7 +206,7 @@ def wheel_torques(t, s_vehicle, state, dstate, spin, axles, drives, program, whe
             diagnostics[w, D_COPPER_LOSS] = 0.0
 
 
-@kernel
+@inline_kernel
 def motor_loads(axles, torque_motor, spin_acc, moment):
     """Start ``spin_acc`` (torques about the spins) with the motors' torques; each motor's
     stator reacts on its bogie frame (pitch)."""
@@ -218,7 +219,7 @@ def motor_loads(axles, torque_motor, spin_acc, moment):
             moment[axles.bogie[a], 1] -= torque_motor[2 * a + side]
 
 
-@kernel
+@inline_kernel
 def rail_under_wheel(side, y_taping, z_taping, roll, yaw, rail_roll, half_gauge, rails,
                      rail_slopes, V):
     """(u, h, tilt, contact yaw, rail velocity y, z) of one wheel's taping point relative to
@@ -242,7 +243,7 @@ def rail_under_wheel(side, y_taping, z_taping, roll, yaw, rail_roll, half_gauge,
     return u, h, tilt, contact_yaw, rail_vy, rail_vz
 
 
-@kernel
+@inline_kernel
 def wheel_loads(a, side, b, power, u, axis_x, axis_y, axis_z, w_roll, w_yaw, spin, axles,
                 wheels, contact_force, patch_out, force, moment, spin_acc, diagnostics):
     """Add one wheel's contact force and moment (``contact_force``) to its axle body and
@@ -280,7 +281,7 @@ def wheel_loads(a, side, b, power, u, axis_x, axis_y, axis_z, w_roll, w_yaw, spi
     diagnostics[row, D_TORQUE_REQUEST] = wheels.torque_request[row]
 
 
-@kernel
+@inline_kernel
 def axle_contact(a, s_vehicle, V, q, v, spin, bodies, axles, contact, irregularity, frames,
                  work, wheels, force, moment, spin_acc, diagnostics, dstate, layout,
                  total_contact_fx):
@@ -344,14 +345,14 @@ def axle_contact(a, s_vehicle, V, q, v, spin, bodies, axles, contact, irregulari
     return status, total_contact_fx
 
 
-@kernel
+@inline_kernel
 def running_resistance(V, resistance):
     """The vehicle's running resistance a + b |V| + c V², against the motion [N]."""
     running = resistance[0] + resistance[1] * abs(V) + resistance[2] * V * V
     return -running if V < 0 else running
 
 
-@kernel
+@inline_kernel
 def vehicle_acceleration(V, running, total_mass, total_contact_fx, variable_speed, bodies, v,
                          frames, force):
     """dV/dt from the external longitudinal forces: the contact forces less the running
@@ -377,7 +378,7 @@ def vehicle_acceleration(V, running, total_mass, total_contact_fx, variable_spee
     return acceleration
 
 
-@kernel
+@inline_kernel
 def body_derivatives(b, V, acceleration, running, total_mass, bodies, v, frames, force, moment,
                      layout, dstate):
     """Rates of body b's coordinates and velocity states: the equations of motion in its
@@ -420,7 +421,7 @@ def body_derivatives(b, V, acceleration, running, total_mass, bodies, v, frames,
         dstate[ov + DOF_PITCH] = (moment[b, 1] - (i_x - i_z) * omega_z * omega_x) / i_y
 
 
-@kernel
+@inline_kernel
 def spin_derivatives(axles, spin_acc, layout, dstate):
     """Spin accelerations: each spin's torque over its inertia (a solid axle's one spin)."""
     for a in range(axles.body.size):
