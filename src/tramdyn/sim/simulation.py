@@ -792,6 +792,38 @@ class Simulation:
         finally:
             interrupts.stop()
 
+    def _finish_run(self, meta, events, buffers, run_end, stream, records, record_index,
+                    stop_times, driver_on):
+        """The end of a run, for both engines: the EDCS events and their losses (``buffers``:
+        None without EDCS) into ``meta``, then the results: the streamed file closed and opened,
+        or the held records as a Dataset."""
+        meta["events"] = events
+        if buffers is not None:
+            meta["edcs_events_lost"] = buffers.lost
+            if buffers.lost:
+                import warnings
+
+                # stacklevel 4: the user's call of run(), through _run / _run_adaptive and here
+                warnings.warn(
+                    f"EDCS events: {buffers.lost} switchings after the first "
+                    f"{len(events)} were not kept (buffer of tramdyn.drive.edcs.MAX_EVENTS)",
+                    RuntimeWarning, stacklevel=4,
+                )
+        meta["run_end"] = run_end
+        # imported here: xarray takes about 0.4 s to import, which need not delay the first step
+        import xarray as xr
+
+        from tramdyn.sim.results import build_dataset
+
+        if stream is not None:
+            records.flush(record_index, record_index)
+            path = stream.finish(meta, stop_times)
+            return xr.open_dataset(path)
+        held = records.held(record_index)
+        return build_dataset(
+            self, *held[:3], meta, held[3], driver=(held[4], stop_times) if driver_on else None,
+        )
+
     def _run(self, progress, initial_state, out, window, streams: list, interrupts):
         """:meth:`run`; a results stream it makes is appended to ``streams``; Ctrl-C and
         SIGTERM are noted in ``interrupts`` from the first step on."""
@@ -1005,31 +1037,9 @@ class Simulation:
             "min_step_s": dt,
             "max_step_s": dt,
         })
-        meta["events"] = events
-        if edcs_on:
-            meta["edcs_events_lost"] = buffers.lost
-            if buffers.lost:
-                import warnings
-
-                warnings.warn(
-                    f"EDCS events: {buffers.lost} switchings after the first "
-                    f"{len(events)} were not kept (buffer of tramdyn.drive.edcs.MAX_EVENTS)",
-                    RuntimeWarning, stacklevel=3,
-                )
-        meta["run_end"] = run_end if failure is None else "failed"
-        # imported here: xarray takes about 0.4 s to import, which need not delay the first step
-        import xarray as xr
-
-        from tramdyn.sim.results import build_dataset
-
-        if stream is not None:
-            records.flush(record_index, record_index)
-            path = stream.finish(meta, stop_times)
-            return xr.open_dataset(path)
-        held = records.held(record_index)
-        return build_dataset(
-            self, *held[:3], meta, held[3], driver=(held[4], stop_times) if driver_on else None,
-        )
+        return self._finish_run(meta, events, buffers if edcs_on else None,
+                                run_end if failure is None else "failed", stream, records,
+                                record_index, stop_times, driver_on)
 
     def edcs_sample_time(self) -> float:
         """The period [s] the EDCS logic runs at (the fixed step, or ``edcs.sample_time``)."""
@@ -1394,30 +1404,9 @@ class Simulation:
         })
         if driver_on:
             meta["driver_sample_time_s"] = driver_time
-        meta["events"] = events
-        if edcs_on:
-            meta["edcs_events_lost"] = buffers.lost
-            if buffers.lost:
-                import warnings
-
-                warnings.warn(
-                    f"EDCS events: {buffers.lost} switchings after the first "
-                    f"{len(events)} were not kept (buffer of tramdyn.drive.edcs.MAX_EVENTS)",
-                    RuntimeWarning, stacklevel=3,
-                )
-        meta["run_end"] = run_end if failure is None else "failed"
-        import xarray as xr
-
-        from tramdyn.sim.results import build_dataset
-
-        if stream is not None:
-            records.flush(record_index, record_index)
-            path = stream.finish(meta, stop_times)
-            return xr.open_dataset(path)
-        held = records.held(record_index)
-        return build_dataset(
-            self, *held[:3], meta, held[3], driver=(held[4], stop_times) if driver_on else None,
-        )
+        return self._finish_run(meta, events, buffers if edcs_on else None,
+                                run_end if failure is None else "failed", stream, records,
+                                record_index, stop_times, driver_on)
 
     def _jacobian_state(self, refresh_every: int, n_wheels: int) -> tuple:
         """(steps between updates, steps since the last, authority per axle and saturated
