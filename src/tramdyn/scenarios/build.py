@@ -154,6 +154,8 @@ def build_simulation(scenario: Scenario) -> Simulation:
             atol_velocities=scenario.solver.atol.velocities,
             atol_spins=scenario.solver.atol.spins,
             atol_drive=scenario.solver.atol.drive,
+            atol_axle_vertical_velocities=scenario.solver.atol.axle_vertical_velocities,
+            atol_axle_roll_velocities=scenario.solver.atol.axle_roll_velocities,
             max_step=scenario.solver.max_step,
         ),
         variable_speed=scenario.variable_speed or speed_profile is not None,

@@ -207,6 +207,12 @@ class ToleranceModel(_Model):
     drive: float = Field(
         3e-4, ge=1e-14, le=1.0, description="drive states, fraction of each one's scale [-]"
     )
+    axle_vertical_velocities: float | None = Field(
+        None, ge=1e-14, le=1.0, description="axles' vertical velocities [m/s]; null: velocities"
+    )
+    axle_roll_velocities: float | None = Field(
+        None, ge=1e-14, le=1.0, description="axles' roll velocities [rad/s]; null: velocities"
+    )
 
 
 class SolverModel(_Model):

@@ -384,7 +384,8 @@ def _add_stops(data: xr.Dataset, sim, stop_times: np.ndarray) -> None:
 STEP_ATTRS = (
     "n_accepted", "n_rejected", "n_factorizations", "n_landings", "n_edcs_redos", "min_step_s",
     "min_free_step_s", "max_step_s", "rtol", "atol_positions", "atol_velocities", "atol_spins",
-    "atol_drive", "max_step_setting_s", "edcs_sample_time_s", "driver_sample_time_s",
+    "atol_drive", "atol_axle_vertical_velocities", "atol_axle_roll_velocities",
+    "max_step_setting_s", "edcs_sample_time_s", "driver_sample_time_s",
 )
 
 

@@ -55,7 +55,16 @@ from tramdyn.sim.rhs import (
 )
 from tramdyn.track.irregularity import Irregularity
 from tramdyn.track.layout import TrackLayout
-from tramdyn.vehicle.model import AXLE_IRW, BODY_AXLE, DOF_PITCH, DOF_X, DOF_Y, VehicleModel
+from tramdyn.vehicle.model import (
+    AXLE_IRW,
+    BODY_AXLE,
+    DOF_PITCH,
+    DOF_ROLL,
+    DOF_X,
+    DOF_Y,
+    DOF_Z,
+    VehicleModel,
+)
 
 STATUS_TEXT = {
     1: "diverged (NaN or infinite state)",
@@ -126,6 +135,10 @@ class SolverSpec:
     atol_velocities: float = 1e-4
     atol_spins: float = 3e-4  #: wheel spins [rad/s] (a creepage of 1e-5 at 10 m/s)
     atol_drive: float = 3e-4  #: drive states, as a fraction of each one's scale [-]
+    #: the axles' vertical velocities [m/s] and roll velocities [rad/s] (None:
+    #: ``atol_velocities``): see ``tolerance_arrays``
+    atol_axle_vertical_velocities: float | None = None
+    atol_axle_roll_velocities: float | None = None
     max_step: float = 2.5e-3  #: adaptive: longest step [s]
     min_step: float = 1e-8  #: adaptive: a rejected step below this stops the run [s]
 
@@ -146,14 +159,29 @@ class SolverSpec:
             raise InputError("solver.yq_distance", self.yq_distance, "between 0 and 1000 m")
         if not 1e-10 <= self.rtol <= 0.1:
             raise InputError("solver.rtol", self.rtol, "between 1e-10 and 0.1")
-        for name in ("atol_positions", "atol_velocities", "atol_spins", "atol_drive"):
+        for name in ("atol_positions", "atol_velocities", "atol_spins", "atol_drive",
+                     "atol_axle_vertical_velocities", "atol_axle_roll_velocities"):
             value = getattr(self, name)
+            if value is None and name.startswith("atol_axle"):
+                continue
             if not 1e-14 <= value <= 1.0:
                 raise InputError(f"solver.atol.{name[5:]}", value, "between 1e-14 and 1")
         if not 1e-6 <= self.max_step <= 5e-3:
             raise InputError("solver.max_step", self.max_step, "between 1e-6 and 5e-3 s")
         if not 1e-12 <= self.min_step <= 1e-5:
             raise InputError("solver.min_step", self.min_step, "between 1e-12 and 1e-5 s")
+
+    @property
+    def axle_vertical_velocity_tolerance(self) -> float:
+        """atol of the axles' vertical velocities [m/s]."""
+        value = self.atol_axle_vertical_velocities
+        return self.atol_velocities if value is None else value
+
+    @property
+    def axle_roll_velocity_tolerance(self) -> float:
+        """atol of the axles' roll velocities [rad/s]."""
+        value = self.atol_axle_roll_velocities
+        return self.atol_velocities if value is None else value
 
     @property
     def adaptive(self) -> bool:
@@ -587,7 +615,7 @@ class Simulation:
         )
         from tramdyn.contact.hertz import hertz_from_load
         from tramdyn.sim.rhs import GRAVITY
-        from tramdyn.vehicle.model import BODY_BOGIE, BODY_CARBODY, DOF_ROLL, DOF_Z, ELEMENT_SPRING
+        from tramdyn.vehicle.model import BODY_BOGIE, BODY_CARBODY, ELEMENT_SPRING
 
         vehicle = self.vehicle
         state = np.array(state, dtype=float)
@@ -1030,9 +1058,11 @@ class Simulation:
         error estimate is compared with atol + rtol · |y|.
 
         Body coordinates: ``atol_positions`` [m, rad] and ``rtol``; body velocities:
-        ``atol_velocities`` [m/s, rad/s] and ``rtol``; wheel spins: ``atol_spins`` [rad/s] and
-        no relative part (a spin's size is the rolling speed, its error matters against the
-        creepage); vehicle position and speed: the position and velocity atol, no relative part
+        ``atol_velocities`` [m/s, rad/s] and ``rtol``, but the axles' vertical and roll
+        velocities: ``atol_axle_vertical_velocities`` [m/s] and ``atol_axle_roll_velocities``
+        [rad/s] (each ``atol_velocities`` when None) and ``rtol``; wheel spins:
+        ``atol_spins`` [rad/s] and no relative part (a spin's size is the rolling speed, its
+        error matters against the creepage); vehicle position and speed: the position and velocity atol, no relative part
         (V enters every creepage); drive states: ``atol_drive`` times each one's scale (the
         base current for the currents, 1 pu for the current controllers' integral parts, the
         torque limit for the shaft integral, 1 rad/s for its filtered speed difference) and
@@ -1050,6 +1080,9 @@ class Simulation:
         rtol[: 6 * nb] = solver.rtol
         atol[6 * nb : 12 * nb] = solver.atol_velocities
         rtol[6 * nb : 12 * nb] = solver.rtol
+        axle_velocities = 6 * nb + 6 * np.asarray(self.vehicle.axle_body, dtype=np.int64)
+        atol[axle_velocities + DOF_Z] = solver.axle_vertical_velocity_tolerance
+        atol[axle_velocities + DOF_ROLL] = solver.axle_roll_velocity_tolerance
         atol[12 * nb : self.index_s] = solver.atol_spins
         atol[self.index_s] = solver.atol_positions
         atol[self.index_speed] = solver.atol_velocities
@@ -1376,6 +1409,8 @@ class Simulation:
             "atol_velocities": solver.atol_velocities,
             "atol_spins": solver.atol_spins,
             "atol_drive": solver.atol_drive,
+            "atol_axle_vertical_velocities": solver.axle_vertical_velocity_tolerance,
+            "atol_axle_roll_velocities": solver.axle_roll_velocity_tolerance,
             "max_step_setting_s": solver.max_step,
             "edcs_sample_time_s": sample_time,
         })
