@@ -15,12 +15,14 @@ from tramdyn.sim.adaptive import (
     L_STEP,
     L_STOP,
     L_TIME,
+    L_WORST,
     N_LOG,
     STOP_POSITION,
     embedded_tableau,
     w_scale_stability,
 )
 from tramdyn.sim.results import bogie_energy
+from tramdyn.vehicle.model import DOF_ROLL, DOF_Z
 
 # -- the tableaus, in plain numpy -------------------------------------------------------------
 
@@ -258,3 +260,65 @@ def test_the_speed_profile_driver_samples_on_its_grid_and_stops_as_with_the_fixe
     assert front[standing][0] == pytest.approx(
         fixed_front[(fixed["time"].values > arrival) & (fixed["time"].values < departure)][0],
         abs=0.01)
+
+
+# -- the tolerance groups of the axles' vertical and roll velocities --------------------------
+
+AXLE_GROUPS = ("axle_vertical_velocities", "axle_roll_velocities")
+
+
+def _axle_velocity_states(sim, dof):
+    """Indices of the axles' velocity states of coordinate ``dof``."""
+    vehicle = sim.vehicle
+    return 6 * vehicle.n_bodies + 6 * np.asarray(vehicle.axle_body) + dof
+
+
+def _with_axle_atol(values, extra=()):
+    overrides = [f"solver.atol.{g}={v}" for g, v in zip(AXLE_GROUPS, values, strict=True)]
+    return build_simulation(load_scenario("edcs", [*CURVE_ENTRY, *overrides, *extra]))
+
+
+def test_the_axle_vertical_and_roll_velocity_tolerances_sit_on_their_states_only():
+    """Each group's atol is on the axles' vertical (roll) velocities and nowhere else; null
+    gives them the body velocities' atol."""
+    sim = _with_axle_atol((7e-3, 5e-4))
+    plain = _with_axle_atol(("null", "null"))
+    atol, rtol = sim.tolerance_arrays()
+    atol_plain, rtol_plain = plain.tolerance_arrays()
+    vertical, roll = _axle_velocity_states(sim, DOF_Z), _axle_velocity_states(sim, DOF_ROLL)
+    assert vertical.size == roll.size == 2  # module-a: two axles
+    assert np.all(atol[vertical] == 7e-3) and np.all(atol[roll] == 5e-4)
+    assert np.all(atol_plain[vertical] == plain.solver.atol_velocities)
+    assert np.all(atol_plain[roll] == plain.solver.atol_velocities)
+    others = np.ones(atol.size, dtype=bool)
+    others[vertical] = others[roll] = False
+    np.testing.assert_array_equal(atol[others], atol_plain[others])
+    np.testing.assert_array_equal(rtol, rtol_plain)
+
+
+def _limiting_share(sim):
+    """(accepted steps, share of the free accepted steps whose largest error ratio is an
+    axle's vertical or roll velocity)."""
+    sim.step_log = np.zeros((200000, N_LOG))
+    data = sim.run()
+    assert data.attrs["status"] == "ok"
+    log = sim.step_log[: sim._step_log_count[0]]
+    assert sim._step_log_count[0] < sim.step_log.shape[0]
+    free = log[(log[:, L_OUTCOME] == 0.0) & (log[:, L_STOP] == 0.0)]
+    group = np.concatenate(
+        [_axle_velocity_states(sim, DOF_Z), _axle_velocity_states(sim, DOF_ROLL)]
+    )
+    share = float(np.isin(free[:, L_WORST].astype(int), group).mean())
+    return int(data.attrs["n_accepted"]), share
+
+
+def test_the_axle_velocity_groups_set_the_step_when_tight_and_free_it_when_loose():
+    """module-a entering the curve (no irregularity): with the two groups tight (1e-5) their
+    error estimates set the step (the largest error ratio of most free steps: measured 82 %;
+    the spins and drive states most of the rest), loose (1e-2) they leave it to the other
+    states (measured 0 %) and the run takes half the steps (1758 against 3643)."""
+    tight_steps, tight_share = _limiting_share(_with_axle_atol((1e-5, 1e-5)))
+    loose_steps, loose_share = _limiting_share(_with_axle_atol((1e-2, 1e-2)))
+    assert tight_share > 0.7, tight_share
+    assert loose_share < 0.05, loose_share
+    assert loose_steps < 0.6 * tight_steps, (loose_steps, tight_steps)
