@@ -113,6 +113,8 @@ def _scaled(sim, factor):
         s, rtol=s.rtol * factor, atol_positions=s.atol_positions * factor,
         atol_velocities=s.atol_velocities * factor, atol_spins=s.atol_spins * factor,
         atol_drive=s.atol_drive * factor,
+        atol_axle_vertical_velocities=s.axle_vertical_velocity_tolerance * factor,
+        atol_axle_roll_velocities=s.axle_roll_velocity_tolerance * factor,
     )
     return sim
 
