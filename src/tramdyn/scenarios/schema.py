@@ -207,15 +207,15 @@ class ToleranceModel(_Model):
     drive: float = Field(
         3e-4, ge=1e-14, le=1.0, description="drive states, fraction of each one's scale [-]"
     )
-    # Every velocity's atol below is the one that moves the slip velocity at a tread contact by
+    # Every velocity's atol is the one that moves the slip velocity at a tread contact by
     # about 1e-4 m/s (velocities: lateral 1:1; spins and axle roll: times the rolling radius
-    # 0.33 m; axle vertical: times sin(contact angle), ~0.03 on the tread). Measured against
-    # rk4 at 1/24 ms (issue 19, docs/performance.md and docs/model.md): with these two groups
-    # at the velocities' 1e-4, their Hertz contact modes (~300 Hz) set 98 % of the steps; at
-    # 3e-3 and 3e-4 the steps fall 1.4-1.6 times, with IRW tangent energy within 0.72 % on
-    # seeds 1-10 (0.35 % before) and edcs energies within 0.03 %; roll at 5e-4 gave 1.47 %
+    # 0.33 m; axle vertical: times sin γ, 0.05 on the tram wheel's tread). Measured against
+    # rk4 at 1/24 ms (issue 19, docs/model.md "Integration"): with these two groups at the
+    # velocities' 1e-4 their Hertz contact modes (~300 Hz) set 98 % of the steps; at 2e-3 and
+    # 3e-4 the right-hand sides fall 1.4-1.6 times, IRW tangent energy within 0.72 % on seeds
+    # 1-10 (0.35 % before), edcs energies within 0.03 %; the roll at 5e-4 gave 1.47 %
     axle_vertical_velocities: float | None = Field(
-        3e-3, ge=1e-14, le=1.0,
+        2e-3, ge=1e-14, le=1.0,
         description="axles' vertical velocities [m/s] (enter the tread's slip times sin γ); "
         "null: velocities",
     )

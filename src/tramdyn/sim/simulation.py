@@ -139,17 +139,17 @@ class SolverSpec:
     #: ``atol_velocities``). Each velocity's atol is the one that moves the slip velocity at a
     #: tread contact by about 1e-4 m/s, as the spins' 3e-4 rad/s at the rolling radius
     #: (0.33 m) does: the roll rate slides the contact point sideways at r0 Ω_x (3e-4 rad/s),
-    #: the vertical velocity enters the slip only times sin γ, about 0.03 on the tread (3e-3
-    #: m/s; its other effect, on the normal force, goes through the approach, which the
+    #: the vertical velocity enters the slip only times sin γ, 0.050 on the tram wheel's tread
+    #: (2e-3 m/s; its other effect, on the normal force, goes through the approach, which the
     #: coordinates' atol controls). At the velocities' 1e-4 these two groups, the axles'
-    #: lightly damped Hertz contact modes (~300 Hz), set 98 % of the steps; with 3e-3 and 3e-4
+    #: lightly damped Hertz contact modes (~300 Hz), set 98 % of the steps; with 2e-3 and 3e-4
     #: the right-hand sides per simulated second fall 1.42x (tram35 `edcs`), 1.56x (module-a)
     #: and 1.53x (IRW tangent, seeds 1-10) at, against rk4 at 1/24 ms, frictional energy per
     #: bogie within 0.03 % on `edcs` (0.02 % before) and IRW tangent energy within 0.72 % on
     #: seeds 1-10 (0.35 % before; the roll at 5e-4: 1.47 %, both at 1e-3: 2.0 % on seeds 1-3).
     #: The roll's mode is damped by the lateral creep force, so its dissipation is part of the
     #: frictional energy: why it may not go looser (docs/model.md, "Integration")
-    atol_axle_vertical_velocities: float | None = 3e-3
+    atol_axle_vertical_velocities: float | None = 2e-3
     atol_axle_roll_velocities: float | None = 3e-4
     max_step: float = 2.5e-3  #: adaptive: longest step [s]
     min_step: float = 1e-8  #: adaptive: a rejected step below this stops the run [s]
