@@ -93,10 +93,14 @@ def test_equilibrium_under_a_driver_torque(load, torque, speed):
         # the model's symmetry: the same fixed steps on both sides, equal to round-off
         ("ros2", 1e-3, 1e-7),
         # the error-controlled default: round-off tips the step controller differently on the
-        # two sides (3798 against 3781 steps), so the runs are two approximations of the flange
-        # impact at 0.9 s, each within the tolerance: forces measured within 0.55 % of their
-        # peak there, 1e-3 elsewhere; displacements within 1.1e-7 m
-        ("ros2-adaptive", 1e-2, 1e-6),
+        # two sides (3376 against 3362 steps), so the runs are two approximations of the flange
+        # impact at 0.9 s, each within the tolerance: forces measured within 2.1 % of their
+        # peak (B1A2L lateral; longitudinal 1.0 %), displacements within 8.3e-7 m, where each
+        # run is up to 2.1 % (lateral) and 3.8 % (longitudinal) of the peak, and 7.6e-7 m, from
+        # the left curve at ten times tighter tolerances. (With the axles' vertical and roll
+        # velocities at the other velocities' 1e-4, before issue 19's tolerance split: 0.55 %,
+        # 0.72 %, 1.0e-7 m apart; 1.6 %, 3.5 % and 4.5e-7 m from the tight run.)
+        ("ros2-adaptive", 3e-2, 2e-6),
     ],
 )
 def test_left_and_right_curves_mirror_each_other(method, force_tolerance,
