@@ -126,7 +126,7 @@ class SolverSpec:
     #: then setting the step); spins and drive states at 1e-3 changed no result by more than
     #: 0.1 % and saved 8 % of the steps on tram35 ``edcs`` (the scan was made on the model
     #: before issue 16's data; on today's, the same setting gives 0.02 %, 1.9 % and 0.24 %
-    #: against the three targets)
+    #: against the three targets, and 0.032 %, 1.87 % and 0.72 % with the axle groups below)
     rtol: float = 3e-3
     atol_positions: float = 3e-6  #: body coordinates and vehicle position [m, rad]
     #: body velocities and vehicle speed [m/s, rad/s]: 1e-4 m/s is a creepage of 1e-5 at
