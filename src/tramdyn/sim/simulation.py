@@ -55,7 +55,16 @@ from tramdyn.sim.rhs import (
 )
 from tramdyn.track.irregularity import Irregularity
 from tramdyn.track.layout import TrackLayout
-from tramdyn.vehicle.model import AXLE_IRW, BODY_AXLE, DOF_PITCH, DOF_X, DOF_Y, VehicleModel
+from tramdyn.vehicle.model import (
+    AXLE_IRW,
+    BODY_AXLE,
+    DOF_PITCH,
+    DOF_ROLL,
+    DOF_X,
+    DOF_Y,
+    DOF_Z,
+    VehicleModel,
+)
 
 STATUS_TEXT = {
     1: "diverged (NaN or infinite state)",
@@ -117,7 +126,7 @@ class SolverSpec:
     #: then setting the step); spins and drive states at 1e-3 changed no result by more than
     #: 0.1 % and saved 8 % of the steps on tram35 ``edcs`` (the scan was made on the model
     #: before issue 16's data; on today's, the same setting gives 0.02 %, 1.9 % and 0.24 %
-    #: against the three targets)
+    #: against the three targets, and 0.032 %, 1.87 % and 0.72 % with the axle groups below)
     rtol: float = 3e-3
     atol_positions: float = 3e-6  #: body coordinates and vehicle position [m, rad]
     #: body velocities and vehicle speed [m/s, rad/s]: 1e-4 m/s is a creepage of 1e-5 at
@@ -126,6 +135,22 @@ class SolverSpec:
     atol_velocities: float = 1e-4
     atol_spins: float = 3e-4  #: wheel spins [rad/s] (a creepage of 1e-5 at 10 m/s)
     atol_drive: float = 3e-4  #: drive states, as a fraction of each one's scale [-]
+    #: the axles' vertical velocities [m/s] and roll velocities [rad/s] (None:
+    #: ``atol_velocities``). Each velocity's atol is the one that moves the slip velocity at a
+    #: tread contact by about 1e-4 m/s, as the spins' 3e-4 rad/s at the rolling radius
+    #: (0.33 m) does: the roll rate slides the contact point sideways at r0 Ω_x (3e-4 rad/s),
+    #: the vertical velocity enters the slip only times sin γ, 0.050 on the tram wheel's tread
+    #: (2e-3 m/s; its other effect, on the normal force, goes through the approach, which the
+    #: coordinates' atol controls). At the velocities' 1e-4 these two groups, the axles'
+    #: lightly damped Hertz contact modes (~300 Hz), set 98 % of the steps; with 2e-3 and 3e-4
+    #: the right-hand sides per simulated second fall 1.42x (tram35 `edcs`), 1.56x (module-a)
+    #: and 1.53x (IRW tangent, seeds 1-10) at, against rk4 at 1/24 ms, frictional energy per
+    #: bogie within 0.03 % on `edcs` (0.02 % before) and IRW tangent energy within 0.72 % on
+    #: seeds 1-10 (0.35 % before; the roll at 5e-4: 1.47 %, both at 1e-3: 2.0 % on seeds 1-3).
+    #: The roll's mode is damped by the lateral creep force, so its dissipation is part of the
+    #: frictional energy: why it may not go looser (docs/model.md, "Integration")
+    atol_axle_vertical_velocities: float | None = 2e-3
+    atol_axle_roll_velocities: float | None = 3e-4
     max_step: float = 2.5e-3  #: adaptive: longest step [s]
     min_step: float = 1e-8  #: adaptive: a rejected step below this stops the run [s]
 
@@ -146,14 +171,29 @@ class SolverSpec:
             raise InputError("solver.yq_distance", self.yq_distance, "between 0 and 1000 m")
         if not 1e-10 <= self.rtol <= 0.1:
             raise InputError("solver.rtol", self.rtol, "between 1e-10 and 0.1")
-        for name in ("atol_positions", "atol_velocities", "atol_spins", "atol_drive"):
+        for name in ("atol_positions", "atol_velocities", "atol_spins", "atol_drive",
+                     "atol_axle_vertical_velocities", "atol_axle_roll_velocities"):
             value = getattr(self, name)
+            if value is None and name.startswith("atol_axle"):
+                continue
             if not 1e-14 <= value <= 1.0:
                 raise InputError(f"solver.atol.{name[5:]}", value, "between 1e-14 and 1")
         if not 1e-6 <= self.max_step <= 5e-3:
             raise InputError("solver.max_step", self.max_step, "between 1e-6 and 5e-3 s")
         if not 1e-12 <= self.min_step <= 1e-5:
             raise InputError("solver.min_step", self.min_step, "between 1e-12 and 1e-5 s")
+
+    @property
+    def axle_vertical_velocity_tolerance(self) -> float:
+        """atol of the axles' vertical velocities [m/s]."""
+        value = self.atol_axle_vertical_velocities
+        return self.atol_velocities if value is None else value
+
+    @property
+    def axle_roll_velocity_tolerance(self) -> float:
+        """atol of the axles' roll velocities [rad/s]."""
+        value = self.atol_axle_roll_velocities
+        return self.atol_velocities if value is None else value
 
     @property
     def adaptive(self) -> bool:
@@ -600,7 +640,7 @@ class Simulation:
         )
         from tramdyn.contact.hertz import hertz_from_load
         from tramdyn.sim.rhs import GRAVITY
-        from tramdyn.vehicle.model import BODY_BOGIE, BODY_CARBODY, DOF_ROLL, DOF_Z, ELEMENT_SPRING
+        from tramdyn.vehicle.model import BODY_BOGIE, BODY_CARBODY, ELEMENT_SPRING
 
         vehicle = self.vehicle
         state = np.array(state, dtype=float)
@@ -1053,14 +1093,16 @@ class Simulation:
         error estimate is compared with atol + rtol · |y|.
 
         Body coordinates: ``atol_positions`` [m, rad] and ``rtol``; body velocities:
-        ``atol_velocities`` [m/s, rad/s] and ``rtol``; wheel spins: ``atol_spins`` [rad/s] and
-        no relative part (a spin's size is the rolling speed, its error matters against the
-        creepage); vehicle position and speed: the position and velocity atol, no relative part
-        (V enters every creepage); drive states: ``atol_drive`` times each one's scale (the
-        base current for the currents, 1 pu for the current controllers' integral parts, the
-        torque limit for the shaft integral, 1 rad/s for its filtered speed difference) and
-        ``rtol``; frictional and the motors' energies: not in the norm (atol inf): they
-        integrate the others.
+        ``atol_velocities`` [m/s, rad/s] and ``rtol``, but the axles' vertical and roll
+        velocities: ``atol_axle_vertical_velocities`` [m/s] and ``atol_axle_roll_velocities``
+        [rad/s] (each ``atol_velocities`` when None) and ``rtol``; wheel spins:
+        ``atol_spins`` [rad/s] and no relative part (a spin's size is the rolling speed, its
+        error matters against the creepage); vehicle position and speed: the position and
+        velocity atol, no relative part (V enters every creepage); drive states:
+        ``atol_drive`` times each one's scale (the base current for the currents, 1 pu for the
+        current controllers' integral parts, the torque limit for the shaft integral, 1 rad/s
+        for its filtered speed difference) and ``rtol``; frictional and the motors' energies:
+        not in the norm (atol inf): they integrate the others.
         """
         from tramdyn.drive.dcs import AXLE_STATES, I_D, I_Q, WHEEL_STATES, Z_D, Z_Q
         from tramdyn.drive.escs import ESCS_FILTER, ESCS_INTEGRAL
@@ -1073,6 +1115,9 @@ class Simulation:
         rtol[: 6 * nb] = solver.rtol
         atol[6 * nb : 12 * nb] = solver.atol_velocities
         rtol[6 * nb : 12 * nb] = solver.rtol
+        axle_velocities = 6 * nb + 6 * np.asarray(self.vehicle.axle_body, dtype=np.int64)
+        atol[axle_velocities + DOF_Z] = solver.axle_vertical_velocity_tolerance
+        atol[axle_velocities + DOF_ROLL] = solver.axle_roll_velocity_tolerance
         atol[12 * nb : self.index_s] = solver.atol_spins
         atol[self.index_s] = solver.atol_positions
         atol[self.index_speed] = solver.atol_velocities
@@ -1399,6 +1444,8 @@ class Simulation:
             "atol_velocities": solver.atol_velocities,
             "atol_spins": solver.atol_spins,
             "atol_drive": solver.atol_drive,
+            "atol_axle_vertical_velocities": solver.axle_vertical_velocity_tolerance,
+            "atol_axle_roll_velocities": solver.axle_roll_velocity_tolerance,
             "max_step_setting_s": solver.max_step,
             "edcs_sample_time_s": sample_time,
         })
