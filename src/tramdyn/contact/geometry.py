@@ -63,7 +63,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import numba
 import numpy as np
 from scipy.optimize import brentq
 
@@ -272,7 +271,7 @@ def yawed_envelope(
     return y, z, lead
 
 
-@numba.njit(cache=True)
+@kernel(entry=True, nrt=True)
 def wheel_on_rail(
     u,
     tilt,
@@ -472,7 +471,7 @@ def wheel_on_rail(
     return h0
 
 
-@numba.njit(cache=True)
+@kernel(nrt=True)
 def _gap_valleys(distance, valley_index, valley_rise, valley_share, valley_link, valley_region):
     """Separate valleys of the normal gap ``distance`` (inf: not a candidate) along the wheel.
 
@@ -784,7 +783,7 @@ def _strength(row):
     return min(keeps, LOOKUP_FAR_CLEARANCE - row[Q_CLEARANCE])
 
 
-@numba.njit(cache=True)
+@kernel(nrt=True)
 def _assign_slots(
     found, found_centre, n_found, reference, reference_centre, nominal_radius, out, centre_out
 ):
@@ -867,7 +866,7 @@ def _assign_slots(
         centre_out[slot_of[v]] = found_centre[v]
 
 
-@numba.njit(cache=True)
+@kernel(entry=True, nrt=True)
 def _build_table(
     u_grid,
     tilt_grid,
@@ -900,6 +899,10 @@ def _build_table(
     reference = np.empty((3, N_SLOTS, N_QUANTITIES))
     reference_centre = np.zeros((3, N_SLOTS))
     refs = np.empty((3, 3), dtype=np.int64)  # (u, tilt, yaw) index of each reference node
+    # the node's patch centres, contiguous: passing the strided centres[:, i, k, m] compiled
+    # wheel_on_rail and _assign_slots a second time (for that layout) besides the contiguous
+    # one of ContactGeometry.exact
+    centre_out = np.empty(N_SLOTS)
     middle = nt // 2
     for m in range(ny):
         for column in range(nt):
@@ -933,6 +936,8 @@ def _build_table(
                         reference_centre[r, slot] = (
                             centres[slot, i_ref, k_ref, m_ref] if exists else 0.0
                         )
+                for slot in range(N_SLOTS):
+                    centre_out[slot] = centres[slot, i, k, m]
                 height[i, k, m] = wheel_on_rail(
                     u_grid[i],
                     tilt_grid[k],
@@ -952,15 +957,16 @@ def _build_table(
                     reference,
                     reference_centre,
                     out,
-                    centres[:, i, k, m],
+                    centre_out,
                 )
                 for slot in range(N_SLOTS):
                     for q in range(N_QUANTITIES):
                         values[slot, q, i, k, m] = out[slot, q]
+                    centres[slot, i, k, m] = centre_out[slot]
     return values, height, centres
 
 
-@kernel
+@kernel(entry=True)
 def lookup(u0, du, tilt0, dtilt, dyaw, values, height, u, tilt, yaw, out):
     """Trilinear interpolation of one wheel's table at (u, tilt, yaw); returns h0.
 

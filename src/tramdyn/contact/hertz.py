@@ -164,7 +164,7 @@ def hertz_shape_factors(
     return rho, minor, major, math.exp(log_l)
 
 
-@kernel
+@kernel(entry=True)
 def hertz_from_load(
     curvature_x: float, curvature_y: float, normal_force: float, e_star: float
 ) -> tuple[float, float, float]:

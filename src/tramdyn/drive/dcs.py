@@ -127,7 +127,7 @@ P_DECOUPLING = 12  #: 1: feed-forward of back-EMF and cross-coupling, 0: plain P
 N_DRIVE_PARAMS = 13
 
 
-@kernel
+@kernel(entry=True)
 def current_reference(torque_reference, params):
     """i_q,ref [A]: the torque reference saturated at the torque limit, over n psi_m,
     saturated at the current limit (i_d,ref is 0)."""

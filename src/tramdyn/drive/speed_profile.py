@@ -270,7 +270,7 @@ def reference_update(t, dt, s_vehicle, V, params, limit_s, limit_v, stop_s, stop
     state[X_ACCELERATION] = a
 
 
-@kernel
+@kernel(entry=True)
 def driver_torque_command(dt, V, params, state):
     """Torque per wheel [N m] of the speed controller for the commanded speed and acceleration
     of ``state`` at the vehicle speed V [m/s]; updates the integral part."""

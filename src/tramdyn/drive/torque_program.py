@@ -46,7 +46,7 @@ A_WINDOWS = 5
 WINDOW_SIZE = 3
 
 
-@kernel
+@kernel(entry=True)
 def driver_torque(t, s, program):
     """Driver torque per wheel [N m] at time t [s] and vehicle position s [m]."""
     kind = int(program[A_KIND])

@@ -448,7 +448,7 @@ def _start_of_step(
     return 0, changed
 
 
-@kernel
+@kernel(entry=True)
 def run_chunk(
     method,
     t,

@@ -178,7 +178,7 @@ def frame_rates(b, V, q, v, is_axle, reference_height, frames):
     frames[b, F_DYAW] = v[o + 5] - rate_z
 
 
-@kernel
+@kernel(entry=True)
 def rest_velocities(q, v, s_vehicle, V, body_kind, body_x0, body_cg, track_arrays):
     """Velocity states ``v`` (6 per body) of bodies at rest relative to their frames at the
     coordinates ``q``: ρ' = 0 and no relative rotation, i.e. w = ω_f × ρ and Ω = ω_f."""
@@ -208,7 +208,7 @@ def _add_force(b, fx_world, fy_world, fz, rx, ry, pz, frames, force, moment):
     moment[b, 2] += rx * fy - ry * fx
 
 
-@kernel
+@kernel(entry=True)
 def rhs(
     t,
     state,

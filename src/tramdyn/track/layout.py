@@ -38,7 +38,6 @@ from collections.abc import Mapping, Sequence
 from dataclasses import MISSING, dataclass, fields
 from typing import ClassVar, Literal, NamedTuple
 
-import numba
 import numpy as np
 
 from tramdyn.errors import InputError
@@ -205,7 +204,7 @@ _GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(8)
 _PANEL_PHASE = 0.5
 
 
-@kernel
+@kernel(entry=True)
 def segment_offset(u, heading0, curvature0, curvature_slope):
     """Plan-view displacement (dx, dy) [m] after a distance u [m] along one segment.
 
@@ -287,7 +286,7 @@ def track_state(s, segment_start, curvature, curvature_slope, cant, cant_slope, 
     )
 
 
-@numba.njit(cache=True)
+@kernel(entry=True, nrt=True)
 def track_state_many(s, segment_start, curvature, curvature_slope, cant, cant_slope, heading, x, y):
     """:func:`track_state` for a 1-D array s; returns seven arrays."""
     n = s.shape[0]
