@@ -47,6 +47,20 @@ def _numba_cache_dir() -> Path:
     return base / f"{__version__}-{engine_digest()[:16]}"
 
 
+def numba_cache_is_cold() -> bool:
+    """True when the numba cache holds no compiled kernel of the engine (``tramdyn.sim``).
+
+    The cache folder is ``NUMBA_CACHE_DIR`` (tramdyn sets it, one folder per source digest,
+    see below), else numba's default ``__pycache__`` next to the sources.
+    """
+    folder = os.environ.get("NUMBA_CACHE_DIR")
+    if folder:
+        index_files = Path(folder).glob("sim_*/*.nbi")  # numba: one folder per source folder
+    else:
+        index_files = (Path(__file__).parent / "sim" / "__pycache__").glob("*.nbi")
+    return next(iter(index_files), None) is None
+
+
 # Only where the user has not chosen a cache folder. numba reads its configuration once, at its
 # own import; if that has happened already (``import numba`` before ``import tramdyn``), its
 # config is set directly: cache locations are looked up when a cached function is declared,

@@ -79,17 +79,20 @@ def _dispatcher(cls, function, options: dict) -> KernelDispatcher:
     return dispatcher
 
 
-def kernel(function=None, *, entry: bool = False, nrt: bool = False):
+def kernel(function=None, *, entry: bool = False, nrt: bool = False, inline: bool = False):
     """Compile ``function`` with numba (nopython, cached).
 
     ``entry``: a run calls it from Python as well as from other kernels (keeps the CPython
     wrapper, see the module docstring). ``nrt``: it allocates (numba's runtime on).
+    ``inline``: inlined into its callers by numba (no compilation of its own).
     """
     if function is None:
-        return lambda f: kernel(f, entry=entry, nrt=nrt)
+        return lambda f: kernel(f, entry=entry, nrt=nrt, inline=inline)
     if config.DISABLE_JIT:
         return function
     options = {"nopython": True, "no_cfunc_wrapper": True, "_nrt": nrt}
+    if inline:
+        options["inline"] = "always"
     if entry:
         return _dispatcher(KernelDispatcher, function, options)
     options["no_cpython_wrapper"] = True

@@ -481,3 +481,39 @@ def test_input_hash_follows_the_engine_source(monkeypatch):
         assert rp.input_hash(run) != before
     finally:
         rp._engine_digest.cache_clear()
+
+
+def test_prepare_workers_compiles_once_and_builds_each_vehicle_once(monkeypatch):
+    """Before the parallel runs: a cold numba cache gets one short run (it compiles every
+    kernel), every other vehicle only its contact tables; a filled cache no run at all."""
+    import tramdyn
+    from tramdyn.scenarios import build
+
+    calls = []
+
+    class Built:
+        def __init__(self, scenario):
+            self.scenario = scenario
+
+        def run(self):
+            calls.append(("run", self.scenario.vehicle.model_dump_json(), self.scenario.duration))
+
+    def fake_build(scenario):
+        calls.append(("build", scenario.vehicle.model_dump_json(), scenario.duration))
+        return Built(scenario)
+
+    monkeypatch.setattr(build, "build_simulation", fake_build)
+    runs = [rp.RUNS[name] for name in ("edcs-tare", "edcs-full-edcs", "edcs-full-solid")]
+    tare, full = (rp.resolve(run).vehicle.model_dump_json() for run in runs[:2])
+    assert tare != full
+    duration = rp.resolve(runs[1]).duration
+    short = rp.WARM_UP_DURATION
+
+    monkeypatch.setattr(tramdyn, "numba_cache_is_cold", lambda: True)
+    rp.prepare_workers(runs)
+    assert calls == [("build", tare, short), ("run", tare, short), ("build", full, duration)]
+
+    calls.clear()
+    monkeypatch.setattr(tramdyn, "numba_cache_is_cold", lambda: False)
+    rp.prepare_workers(runs)
+    assert calls == [("build", tare, rp.resolve(runs[0]).duration), ("build", full, duration)]

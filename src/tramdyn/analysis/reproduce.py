@@ -258,6 +258,44 @@ def _up_to_date(path: Path, digest: str) -> bool:
     return attrs.get("input_hash") == digest and attrs.get("status") == "ok"
 
 
+#: simulated time of the run that compiles the engine before the parallel runs start [s]
+WARM_UP_DURATION = 0.01
+
+
+def prepare_workers(runs: Sequence[RunSpec], extra_overrides: Sequence[str] = ()) -> float:
+    """Before parallel workers start: build (or load) the contact tables of every vehicle of
+    ``runs`` in this process and, when the numba cache is cold, compile the engine by running
+    the first run for :data:`WARM_UP_DURATION`; returns the seconds spent.
+
+    Without it every worker of a cold start compiled the same kernels at once (about 30 s of
+    CPU each, the workers competing for the cores) and built the same tables; the workers then
+    load both from the caches (with fork they inherit the compiled kernels). A run that fails
+    here is left to its worker to report.
+    """
+    import tramdyn
+    from tramdyn.scenarios.build import build_simulation
+
+    start = time.perf_counter()
+    cold = tramdyn.numba_cache_is_cold()
+    vehicles = set()
+    for run in runs:
+        try:
+            scenario = resolve(run, extra_overrides)
+            key = scenario.vehicle.model_dump_json()
+            if key in vehicles and not cold:
+                continue
+            vehicles.add(key)
+            if cold:
+                scenario = resolve(run, [*extra_overrides, f"duration={WARM_UP_DURATION}"])
+                build_simulation(scenario).run()
+                cold = False
+            else:
+                build_simulation(scenario)  # its vehicle's contact tables, built or loaded
+        except Exception:  # noqa: BLE001 - its worker will report it
+            continue
+    return time.perf_counter() - start
+
+
 def _execute(preset: str, overrides: tuple[str, ...], path: str, digest: str) -> tuple:
     """Worker: run one scenario, write its run file; returns (status, wall time [s])."""
     from tramdyn.scenarios.build import build_simulation
@@ -351,6 +389,7 @@ def reproduce(
             status, seconds = _execute(*arguments[run.name])
             finished(run, path, status, seconds)
     elif pending:
+        prepare_workers([run for run, _, _ in pending], extra_overrides)
         with ProcessPoolExecutor(max_workers=min(jobs, len(pending))) as pool:
             futures = {
                 pool.submit(_execute, *arguments[run.name]): (run, path) for run, path, _ in pending

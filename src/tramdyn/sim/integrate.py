@@ -174,7 +174,7 @@ def lu_solve(lu, n, pivots, x):
         x[i] = total / lu[i, i]
 
 
-@kernel
+@kernel(inline=True)
 def update_blocks(t, state, f0, gamma_dt, args, blocks, counters, diagnostics0):
     """Forward-difference Jacobian blocks at (t, state), with f0 = f(t, state), and the
     inverse of I − γ dt J of every block (``gamma_dt`` = γ dt).
@@ -369,7 +369,7 @@ def _on_limit(torque_reference, torque_limit):
     return 1.0 if abs(torque_reference) >= torque_limit else 0.0
 
 
-@kernel
+@kernel(inline=True)
 def _start_of_step(
     t, state, dt, k1, args, diagnostics, counters, edcs_on, edcs, wheel_speed, torque_request,
     bogie_authority, safety, driver,

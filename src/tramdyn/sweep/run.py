@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from tramdyn import numba_cache_is_cold  # noqa: F401 - part of this module's interface
 from tramdyn.errors import ComputationError, InputError
 from tramdyn.io import atomic_path, write_text_atomic
 from tramdyn.sweep.study import Case, Study
@@ -162,22 +163,6 @@ def warm_up(study: Study) -> float:
             pass
         break
     return time.perf_counter() - start
-
-
-def numba_cache_is_cold() -> bool:
-    """True when the numba cache holds no compiled kernel of the engine (``tramdyn.sim``).
-
-    The cache folder is ``NUMBA_CACHE_DIR`` (tramdyn sets it, one folder per source digest,
-    see ``tramdyn/__init__.py``), else numba's default ``__pycache__`` next to the sources.
-    """
-    import tramdyn
-
-    folder = os.environ.get("NUMBA_CACHE_DIR")
-    if folder:
-        index_files = Path(folder).glob("sim_*/*.nbi")  # numba: one folder per source folder
-    else:
-        index_files = (Path(tramdyn.__file__).parent / "sim" / "__pycache__").glob("*.nbi")
-    return next(iter(index_files), None) is None
 
 
 def local_cluster(workers: int = 2, threads_per_worker: int = 1, **options: Any):
