@@ -1,13 +1,17 @@
-"""Results of a run as an xarray Dataset (the results contract of DESIGN.md) and its file I/O."""
+"""Results of a run as an xarray Dataset (the results contract of DESIGN.md) and its file I/O.
+
+xarray is imported where a dataset is made: importing it (with pandas) takes about 0.35 s, which
+need not come before a run's first step (:class:`ResultsStream` creates its file after it).
+"""
 
 from __future__ import annotations
 
 import json
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 import tramdyn
 from tramdyn.drive.dcs import magnetic_energy
@@ -27,6 +31,9 @@ from tramdyn.sim.rhs import (
     E_ELECTRICAL,
     E_MOTOR,
 )
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 
 def build_dataset(
@@ -66,6 +73,8 @@ def record_variables(
     the variables of the whole run. Anything that needs the whole run (integrals, events,
     extremes) belongs to :func:`run_variables` or must come from the final state.
     """
+    import xarray as xr
+
     vehicle = sim.vehicle
     nb = vehicle.n_bodies
     na = vehicle.n_axles
@@ -190,6 +199,8 @@ def run_variables(
     states integrate the powers from t = 0), the EDCS events, the route and
     segments (unless ``route`` is false: a streamed file has them from its start), the stops,
     and the attributes."""
+    import xarray as xr
+
     vehicle = sim.vehicle
     na = vehicle.n_axles
     bogies = vehicle.bogie_names
@@ -255,6 +266,8 @@ def _add_electrical_records(data: xr.Dataset, sim, states: np.ndarray,
     """The motors' side per record, with hub motors only (``escs``, ``edcs``; absent
     otherwise): the power at the terminals, the copper losses, the shaft power and the
     currents. Each depends on its own record only (see :func:`record_variables`)."""
+    import xarray as xr
+
     if not sim.drive.motors:
         return
     vehicle = sim.vehicle
@@ -281,6 +294,8 @@ def _add_electrical_records(data: xr.Dataset, sim, states: np.ndarray,
 def _add_electrical_energy(data: xr.Dataset, sim, final_state: np.ndarray | None) -> None:
     """The motors' energies per wheel from the start of the run up to the final recorded
     state (its integrated energy states), with hub motors only."""
+    import xarray as xr
+
     if not sim.drive.motors:
         return
     n_wheels = 2 * sim.vehicle.n_axles
@@ -311,6 +326,8 @@ ROUTE_STEP = 1.0
 
 def _add_route(data: xr.Dataset, sim) -> None:
     """The route's geometry every metre (coordinate ``route_s``) and its segments."""
+    import xarray as xr
+
     route = getattr(sim, "route", None)
     if route is None:
         return
@@ -351,6 +368,8 @@ def _add_route(data: xr.Dataset, sim) -> None:
 
 def _add_driver_records(data: xr.Dataset, record: np.ndarray) -> None:
     """Per record: commanded speed, limit in force, driver torque and phase."""
+    import xarray as xr
+
     data["speed_command"] = xr.Variable(
         ("time",), record[:, 0], _a("m/s", "speed commanded by the speed-profile driver"))
     data["speed_limit"] = xr.Variable(
@@ -364,6 +383,8 @@ def _add_driver_records(data: xr.Dataset, record: np.ndarray) -> None:
 
 def _add_stops(data: xr.Dataset, sim, stop_times: np.ndarray) -> None:
     """Per stop of a speed-profile run: position, dwell, arrival and departure."""
+    import xarray as xr
+
     profile = sim.drive.speed_profile
     stops = np.array(profile.stops, dtype=float).reshape(-1, 2)
     data["stop_position"] = xr.Variable(
@@ -414,10 +435,12 @@ TIME_CHUNK = 512
 class ResultsStream:
     """A results file written while its run runs, window by window.
 
-    - At the start, ``<stem>.partial.nc`` (:func:`partial_path`) is created with every
-      per-record variable (:func:`record_variables`) on an unlimited ``time`` dimension, the
-      route and its segments, the attributes known before the first step, and the status
-      :data:`RUNNING_STATUS`.
+    - With the first window (or at the end, or on an error, if none came), ``<stem>.partial.nc``
+      (:func:`partial_path`) is created with every per-record variable
+      (:func:`record_variables`) on an unlimited ``time`` dimension, the route and its
+      segments, the attributes known before the first step, and the status
+      :data:`RUNNING_STATUS`. Not before the first step: creating it imports xarray and writes
+      the file (about 0.5 s of a warm start's 2-3 s, issue 19).
     - :meth:`append` adds a window of settled records (:class:`tramdyn.sim.records.
       RecordBuffer`) and syncs the file: the data and HDF5's metadata are on disk, so a run
       killed outright (SIGKILL, power cut) leaves a readable file holding every window before
@@ -433,15 +456,21 @@ class ResultsStream:
     """
 
     def __init__(self, path: str | Path, sim, meta: dict, driver: bool) -> None:
-        import netCDF4
-
         self.path = Path(path)
         self.partial = partial_path(self.path)
         self.partial.parent.mkdir(parents=True, exist_ok=True)
         self._sim = sim
         self._driver = driver
+        self._start_meta = dict(meta)  # as it is before the first step
+        self._file = None
         self.last_state: np.ndarray | None = None  #: the last record's state (final energy)
         self.n_records = 0
+
+    def _create(self) -> None:
+        """Create the partial file (see the class docstring) and open it for appending."""
+        import netCDF4
+
+        sim = self._sim
         n_state, n_wheels = sim.n_state, 2 * sim.vehicle.n_axles
         from tramdyn.drive.speed_profile import RECORDED
         from tramdyn.sim.rhs import N_DIAG
@@ -449,12 +478,12 @@ class ResultsStream:
         empty = record_variables(
             sim, np.zeros(0), np.zeros((0, n_state)), np.zeros((0, n_wheels, N_DIAG)),
             np.zeros((0, len(sim.vehicle.bogie_names))),
-            np.zeros((0, len(RECORDED))) if driver else None,
+            np.zeros((0, len(RECORDED))) if self._driver else None,
         )
         # the route and its segments are known before the first step: a file left by a killed
         # run has them too (tramdyn report then tables its segments)
         _add_route(empty, sim)
-        attrs = run_attributes(sim, meta)
+        attrs = run_attributes(sim, self._start_meta)
         empty.attrs.update({k: v for k, v in attrs.items() if k in _START_ATTRS})
         empty.attrs["status"] = RUNNING_STATUS
         encoding = {
@@ -478,6 +507,8 @@ class ResultsStream:
         """Append a window of records and sync the file."""
         if time.size == 0:
             return
+        if self._file is None:
+            self._create()
         window = record_variables(self._sim, time, states, diag, authority,
                                   driver if self._driver else None)
         start, end = self.n_records, self.n_records + time.size
@@ -489,6 +520,8 @@ class ResultsStream:
 
     def finish(self, meta: dict, stop_times: np.ndarray | None = None) -> Path:
         """Write the run-level variables and attributes, close, rename; the final path."""
+        if self._file is None:
+            self._create()
         self._file.close()
         final = run_variables(self._sim, self.last_state, meta,
                               stop_times if self._driver else None, route=False)
@@ -500,6 +533,8 @@ class ResultsStream:
         """Close after an unexpected error: the partial file keeps its records, marked failed
         (its run-level variables are missing, so it keeps its partial name)."""
         try:
+            if self._file is None:
+                self._create()
             if self._file.isopen():
                 self._file.setncattr("status", f"failed: {reason}")
                 self._file.close()
