@@ -246,6 +246,53 @@ def _geometry_cache_file(wheel_profile, rail_profile, setups) -> Path | None:
     return folder.parent.parent / "geometry" / folder.name / f"{digest.hexdigest()[:24]}.pickle"
 
 
+def _hash_values(digest, value) -> None:
+    """Feed ``value`` (arrays, numbers, strings, nested tuples and lists of them) to
+    ``digest``, with its types and shapes."""
+    if isinstance(value, np.ndarray):
+        array = np.ascontiguousarray(value)
+        digest.update(f"array {array.dtype.str} {array.shape}".encode())
+        digest.update(array.tobytes())
+    elif isinstance(value, (tuple, list)):
+        digest.update(f"sequence {len(value)}".encode())
+        for item in value:
+            _hash_values(digest, item)
+    elif isinstance(value, (bool, int, float, str, np.generic)) or value is None:
+        digest.update(f"{type(value).__name__} {value!r}".encode())
+    else:
+        raise TypeError(f"cannot hash a {type(value).__name__} for the equilibrium cache")
+
+
+def _equilibrium_cache_file(sim: Simulation, fixed: dict[int, float] | None) -> Path | None:
+    """~/.cache/tramdyn/equilibrium/<package source digest>/<key>.npy, or None when disabled
+    (``TRAMDYN_EQUILIBRIUM_CACHE=0``); see :meth:`Simulation.equilibrium`."""
+    if os.environ.get("TRAMDYN_EQUILIBRIUM_CACHE", "1") == "0":
+        return None
+    import platform
+
+    import llvmlite.binding
+    import scipy
+
+    from tramdyn import _numba_cache_dir
+
+    digest = hashlib.sha256()
+    digest.update(
+        f"equilibrium 1 numpy {np.__version__} scipy {scipy.__version__} "
+        f"{platform.machine()} {llvmlite.binding.get_host_cpu_name()} "
+        f"{llvmlite.binding.get_host_cpu_features().flatten()}".encode()
+    )
+    _hash_values(digest, sorted((int(k), float(v)) for k, v in (fixed or {}).items()))
+    _hash_values(digest, sim.initial_guess())
+    _hash_values(digest, sim._args)
+    # the one structural array the first guess reads that the kernels are not handed
+    _hash_values(digest, np.asarray(sim.vehicle.bogie_body))
+    try:
+        folder = _numba_cache_dir()
+    except OSError:
+        return None
+    return folder.parent.parent / "equilibrium" / folder.name / f"{digest.hexdigest()[:24]}.npy"
+
+
 @dataclass
 class Simulation:
     """One run: ``Simulation(vehicle, layout, irregularity, ...).run()`` -> xarray Dataset."""
@@ -580,6 +627,36 @@ class Simulation:
         return state
 
     def equilibrium(self, fixed: dict[int, float] | None = None) -> np.ndarray:
+        """:meth:`solve_equilibrium`, kept on disk (:func:`_equilibrium_cache_file`): the same
+        numbers in give the same state back without solving again.
+
+        The solve takes about 0.7 s on tram35 (some 12000 right-hand sides: hybr stalls near
+        1e-4 g on the bilinear tables and Levenberg-Marquardt finishes), a third of a warm
+        start. The key hashes every number the solve reads (the initial guess, every array and
+        value handed to the kernels, ``fixed``), the numpy and scipy versions and the CPU; the
+        folder is that of the package's numba cache (its source digest), so changed code
+        starts afresh. A state read back is the array the solve returned, bit for bit. The
+        kernels' work arrays count as they are: a simulation that has run before solves again
+        (a new one of the same scenario, e.g. the next ``tramdyn run``, reads the state back).
+        """
+        path = _equilibrium_cache_file(self, fixed)
+        if path is not None and path.is_file():
+            try:
+                state = np.load(path, allow_pickle=False)
+                if state.shape == (self.n_state,) and state.dtype == np.float64:
+                    return state
+            except (OSError, ValueError):  # a damaged file: solve again and replace it
+                pass
+        state = self.solve_equilibrium(fixed)
+        if path is not None:
+            try:
+                with atomic_path(path) as tmp, tmp.open("wb") as handle:
+                    np.save(handle, state, allow_pickle=False)
+            except OSError:  # a read-only cache: the state is just not kept
+                pass
+        return state
+
+    def solve_equilibrium(self, fixed: dict[int, float] | None = None) -> np.ndarray:
         """Static equilibrium at the start position and speed (velocities zero, free rolling).
 
         Unknowns: every body coordinate except the axles' pitch, the first body's x (the
