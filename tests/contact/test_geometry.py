@@ -408,3 +408,38 @@ def test_table_lookup_in_yaw_matches_direct_evaluation(flanged):
         h_table, _ = table.at(u, tilt, yaw)
         h_exact, _ = flanged.exact("left", u, tilt, yaw)
         assert h_table == pytest.approx(h_exact, abs=5e-6)
+
+
+def test_each_side_gets_the_table_of_its_own_numbers(monkeypatch):
+    """A symmetric wheelset builds one table for both sides (the right side's numbers are the
+    left's in its canonical sense): each side's table is what building it gives, bit for bit;
+    a different right wheel still gets a table of its own."""
+    from tramdyn.contact import geometry as module
+
+    calls = []
+    real = module._build_table
+
+    def counted(*arguments):
+        calls.append(arguments)
+        return real(*arguments)
+
+    monkeypatch.setattr(module, "_build_table", counted)
+    grid = {"lateral_range": 0.004, "roll_steps": 3, "yaw_steps": 2}
+    symmetric = build(cone_wheel(), knife_rail(), **grid)
+    assert len(calls) == 1
+    left, right = symmetric.left, symmetric.right
+    for a, b in zip(left.arrays(), right.arrays(), strict=True):
+        np.testing.assert_array_equal(a, b)
+    assert right.values is not left.values  # copies, not the same arrays
+    again = real(*calls[0][:5], *symmetric._sides["right"].kernel_args())  # its own build
+    np.testing.assert_array_equal(right.values, again[0])
+    np.testing.assert_array_equal(right.height, again[1])
+    np.testing.assert_array_equal(right.patch_centre, again[2])
+
+    calls.clear()
+    ContactGeometry.build(
+        WheelsetSetup(cone_wheel(), FLANGE_BACK, R0, wheel_right=cone_wheel(1.2 * CONICITY)),
+        TrackSetup(knife_rail(), GAUGE, 0.0003, 0.0),
+        GridSetup(**grid),
+    )
+    assert len(calls) == 2

@@ -1306,10 +1306,23 @@ class ContactGeometry:
         tilt_grid = np.linspace(-grid.roll_range, grid.roll_range, grid.roll_steps)
         yaw_grid = np.linspace(0.0, grid.yaw_range, grid.yaw_steps)
         tables = {}
+        built: list[tuple[tuple, tuple]] = []  # (kernel arguments, table arrays) per build
         for side, model in sides.items():
-            values, height, centres = _build_table(
-                u_grid, tilt_grid, yaw_grid, d, wheelset.nominal_radius, *model.kernel_args()
-            )
+            arguments = model.kernel_args()
+            for done, arrays in built:
+                # the same numbers in (a symmetric wheelset on symmetric rails: each side in
+                # its canonical sense): the same table out, without building it again (1.7 s)
+                if len(done) == len(arguments) and all(
+                    a.dtype == b.dtype and np.array_equal(a, b)
+                    for a, b in zip(done, arguments, strict=True)
+                ):
+                    values, height, centres = (array.copy() for array in arrays)
+                    break
+            else:
+                values, height, centres = _build_table(
+                    u_grid, tilt_grid, yaw_grid, d, wheelset.nominal_radius, *arguments
+                )
+                built.append((arguments, (values, height, centres)))
             if not np.all(np.isfinite(height)):
                 raise ComputationError(
                     f"contact geometry: the {side} wheel finds no rail below it over part of "
