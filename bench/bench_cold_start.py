@@ -51,14 +51,26 @@ event.register("numba:compile", Recorder())
 
 import tramdyn.sim.simulation as simulation
 marks["import_engine"] = time.time() - launch
-original = simulation.run_chunk
 calls = []
-def run_chunk(*args):
-    calls.append((time.time() - launch, time.process_time()))
-    result = original(*args)
-    calls.append((time.time() - launch, time.process_time()))
-    return result
-simulation.run_chunk = run_chunk
+def timed(original):
+    def stepper(*args):
+        calls.append((time.time() - launch, time.process_time()))
+        result = original(*args)
+        calls.append((time.time() - launch, time.process_time()))
+        return result
+    return stepper
+# the time-stepping kernels the Simulation calls (fixed-step; error-controlled where it exists,
+# imported by the Simulation when it runs): the first call is the compile probe, the second
+# the first step
+import importlib
+for module_name, kernel_name in (("tramdyn.sim.simulation", "run_chunk"),
+                                 ("tramdyn.sim.adaptive", "run_adaptive")):
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError:
+        continue
+    if hasattr(module, kernel_name):
+        setattr(module, kernel_name, timed(getattr(module, kernel_name)))
 
 from tramdyn.cli import main
 sys.argv = ["tramdyn", "run", *sys.argv[1:]]
