@@ -77,7 +77,10 @@ def test_a_recheck_rewinds_only_records_not_yet_written(tmp_path, monkeypatch):
     and all."""
     import tramdyn.sim.simulation as simulation_module
 
-    overrides = ("vehicle.name=module-a", "track.irregularity.level=none", "duration=1.5")
+    # the re-check belongs to the fixed-step Rosenbrock path (the error-controlled methods
+    # reject and shrink instead)
+    overrides = ("vehicle.name=module-a", "track.irregularity.level=none", "duration=1.5",
+                 "solver.method=ros2")
     real_run_chunk = simulation_module.run_chunk
 
     def failing_once(calls):

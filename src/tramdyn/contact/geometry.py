@@ -63,6 +63,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 from scipy.optimize import brentq
 
@@ -114,19 +115,6 @@ Q_RIDGE_RISE = 9
 #: valley towards its most level child (see ``_gap_valleys``); 1 for an empty slot [-]
 Q_RIDGE_SHARE = 10
 N_QUANTITIES = 11
-QUANTITY_NAMES = (
-    "clearance",
-    "contact_angle",
-    "rolling_radius",
-    "wheel_contact_y",
-    "rail_contact_y",
-    "wheel_curvature_x",
-    "wheel_curvature_y",
-    "rail_curvature_y",
-    "lead",
-    "ridge_rise",
-    "ridge_share",
-)
 
 #: largest |sin(theta)| of the envelope angle of a yawed wheel: wheel points steeper than
 #: atan(SIN_LEAD_MAX / tan(yaw)) (86° at 30 mrad) have no silhouette point in the rail's
@@ -197,7 +185,18 @@ MAX_VALLEYS = 32
 # ----------------------------------------------------------------------------------------------
 # numba kernels
 # ----------------------------------------------------------------------------------------------
-@kernel
+# The functions of the table build that Python never calls (only wheel_on_rail, _build_table
+# and their steps do) are compiled without a CPython wrapper and without a cache entry of their
+# own (the cached callers hold their code): splitting the build into readable steps then costs
+# no compile time (CPU time of a first table build with an empty numba cache: 10.5 s before
+# the split, 9.9 s after it).
+#: for a step that allocates nothing (as ``@kernel``, without numba's runtime)
+_table_step = numba.njit(_nrt=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+#: for a step that allocates its work arrays
+_table_step_nrt = numba.njit(no_cpython_wrapper=True, no_cfunc_wrapper=True)
+
+
+@_table_step
 def _rail_height(rail_y, rail_z, y):
     """Rail surface height below lateral position y (linear interpolation; -inf outside)."""
     n = rail_y.size
@@ -217,7 +216,7 @@ def _rail_height(rail_y, rail_z, y):
     return rail_z[lo] + t * (rail_z[hi] - rail_z[lo])
 
 
-@kernel
+@_table_step
 def _lower_bound(values, x):
     """First index i with values[i] >= x (values non-decreasing)."""
     lo, hi = 0, values.size
@@ -230,7 +229,7 @@ def _lower_bound(values, x):
     return lo
 
 
-@kernel
+@_table_step
 def yawed_envelope(
     wheel_y, wheel_z, wheel_normal_y, wheel_normal_z, yaw, taping_half_distance, nominal_radius, j
 ):
@@ -278,16 +277,8 @@ def wheel_on_rail(
     yaw,
     taping_half_distance,
     nominal_radius,
-    wheel_y,
-    wheel_z,
-    wheel_normal_y,
-    wheel_normal_z,
-    wheel_curvature,
-    rail_y,
-    rail_z,
-    rail_normal_y,
-    rail_normal_z,
-    rail_curvature,
+    wheel,
+    rail,
     reference,
     reference_centre,
     out,
@@ -298,8 +289,9 @@ def wheel_on_rail(
     ``u``: lateral position of the wheel's (unyawed) taping point in the rail's canonical
     coordinates [m]; ``tilt``: rotation of the wheel profile about its taping point [rad];
     ``yaw``: yaw of the axle relative to the rail, canonical sense (see ``yawed_envelope``;
-    ``taping_half_distance`` d places the wheel on its axle) [rad]. Wheel and rail arrays are
-    the canonical samples (rail shifted so that its gauge point is at y = 0).
+    ``taping_half_distance`` d places the wheel on its axle) [rad]. ``wheel`` and ``rail``:
+    the canonical samples (rail shifted so that its gauge point is at y = 0) as the tuple
+    (y, z, normal_y, normal_z, convex_curvature) of arrays (``_SideModel.kernel_args``).
     ``reference`` (R x N_SLOTS x N_QUANTITIES) and ``reference_centre`` (R x N_SLOTS):
     candidates and region centres of neighbouring table nodes (in order of precedence), whose
     slots the valleys found here keep (all clearances FAR_CLEARANCE: no such node).
@@ -307,18 +299,80 @@ def wheel_on_rail(
     ``centre_out`` (N_SLOTS) the wheel y of the centre of each patch's region (gap within
     REGION_DEPTH of its floor, gap-weighted, as CONTACT's weighted patch centre): it moves
     continuously where the floor of a flat region jumps, so slots are matched by it.
+
+    Steps: place the wheel (:func:`_place_wheel`: rigid contact height), search the normal gap
+    (:func:`_normal_gaps`), find the patches (:func:`_gap_valleys`, :func:`_valley_quantities`)
+    and put them into their slots (:func:`_assign_slots`), then settle the touching patch at
+    zero clearance (:func:`_settle_touching`).
     """
-    c = np.cos(tilt)
-    s = np.sin(tilt)
+    wheel_y = wheel[0]
     n = wheel_y.size
     Y = np.empty(n)
     Z = np.empty(n)
     vertical_gap = np.empty(n)
     lead = np.empty(n)
-    # 1. place the yawed wheel's envelope, tilted, with its taping point at (u, 0); rigid
-    # contact height
+    h0 = _place_wheel(
+        u, tilt, yaw, taping_half_distance, nominal_radius, wheel, rail, Y, Z, vertical_gap, lead
+    )
+    distance = np.full(n, np.inf)
+    rail_index = np.zeros(n, dtype=np.int64)
+    rail_t = np.zeros(n)
+    _normal_gaps(tilt, h0, Y, Z, vertical_gap, wheel, rail, distance, rail_index, rail_t)
+    # patches: the separate valleys (local minima) of the normal gap along the wheel
+    valley_index = np.empty(N_SLOTS, dtype=np.int64)
+    valley_rise = np.empty(N_SLOTS)
+    valley_share = np.empty(N_SLOTS)
+    valley_link = np.empty(N_SLOTS, dtype=np.int64)
+    valley_region = np.empty(N_SLOTS)
+    n_valleys = _gap_valleys(
+        distance, valley_index, valley_rise, valley_share, valley_link, valley_region
+    )
+    # each valley's quantities, then its slot: the slot that held the nearest valley at the
+    # reference node, so that a patch keeps its slot across the table, else a free one
+    found = np.empty((N_SLOTS, N_QUANTITIES))
+    found_centre = np.empty(N_SLOTS)
+    for v in range(n_valleys):
+        found_centre[v] = _region_centre(distance, valley_index[v], valley_region[v], wheel_y)
+        _valley_quantities(
+            valley_index[v],
+            valley_rise[v],
+            valley_share[v],
+            valley_link[v],
+            distance,
+            rail_index,
+            rail_t,
+            nominal_radius,
+            wheel,
+            rail,
+            lead,
+            found[v],
+        )
+    _assign_slots(
+        found,
+        found_centre,
+        n_valleys,
+        reference,
+        reference_centre,
+        nominal_radius,
+        out,
+        centre_out,
+    )
+    return _settle_touching(h0, out)
+
+
+@_table_step
+def _place_wheel(
+    u, tilt, yaw, taping_half_distance, nominal_radius, wheel, rail, Y, Z, vertical_gap, lead
+):
+    """The yawed wheel's envelope, tilted, with its taping point at (u, 0): each sample's
+    position (``Y``, ``Z``), vertical gap to the rail and contact lead; returns the rigid
+    contact height h0 (the height that closes the lowest vertical gap, over the samples)."""
+    wheel_y, wheel_z, wheel_normal_y, wheel_normal_z, _ = wheel
+    rail_y, rail_z = rail[0], rail[1]
+    c = np.cos(tilt)
+    s = np.sin(tilt)
     lowest = np.inf
-    for j in range(n):
+    for j in range(wheel_y.size):
         y_env, z_env, lead[j] = yawed_envelope(
             wheel_y,
             wheel_z,
@@ -334,13 +388,21 @@ def wheel_on_rail(
         vertical_gap[j] = Z[j] - _rail_height(rail_y, rail_z, Y[j])
         if vertical_gap[j] < lowest:
             lowest = vertical_gap[j]
-    h0 = -lowest
-    # 2. signed normal distance of each candidate wheel point at h0
-    distance = np.full(n, np.inf)
-    rail_index = np.zeros(n, dtype=np.int64)
-    rail_t = np.zeros(n)
+    return -lowest
+
+
+@_table_step
+def _normal_gaps(tilt, h0, Y, Z, vertical_gap, wheel, rail, distance, rail_index, rail_t):
+    """Signed normal distance to the rail of each candidate wheel point at h0 (``distance``,
+    inf where it is no candidate) and the rail point it projects onto (segment ``rail_index``
+    at parameter ``rail_t``). The closest-point search is written out in the loop over the
+    wheel samples: as a function of its own it made the table build 13 % slower."""
+    wheel_normal_y, wheel_normal_z = wheel[2], wheel[3]
+    rail_y, rail_z, rail_normal_y, rail_normal_z, _ = rail
     m = rail_y.size
-    for j in range(n):
+    c = np.cos(tilt)
+    s = np.sin(tilt)
+    for j in range(Y.size):
         # steep wheel points (flanks, back) are candidates whatever their vertical gap
         steep = abs(c * wheel_normal_y[j] - s * wheel_normal_z[j]) > 0.3
         gap_here = vertical_gap[j] + h0
@@ -409,54 +471,17 @@ def wheel_on_rail(
         distance[j] = ((py - qy) * ny + (pz - qz) * nz) / norm
         rail_index[j] = k_seg
         rail_t[j] = t_best
-    # 3. patches: the separate valleys (local minima) of the normal gap along the wheel
-    valley_index = np.empty(N_SLOTS, dtype=np.int64)
-    valley_rise = np.empty(N_SLOTS)
-    valley_share = np.empty(N_SLOTS)
-    valley_link = np.empty(N_SLOTS, dtype=np.int64)
-    valley_region = np.empty(N_SLOTS)
-    n_valleys = _gap_valleys(
-        distance, valley_index, valley_rise, valley_share, valley_link, valley_region
-    )
-    # 4. each valley's quantities, then its slot: the slot that held the nearest valley at the
-    # reference node, so that a patch keeps its slot across the table, else a free one
-    found = np.empty((N_SLOTS, N_QUANTITIES))
-    found_centre = np.empty(N_SLOTS)
-    for v in range(n_valleys):
-        found_centre[v] = _region_centre(distance, valley_index[v], valley_region[v], wheel_y)
-        _valley_quantities(
-            valley_index[v],
-            valley_rise[v],
-            valley_share[v],
-            valley_link[v],
-            distance,
-            rail_index,
-            rail_t,
-            nominal_radius,
-            wheel_y,
-            wheel_z,
-            wheel_normal_z,
-            wheel_curvature,
-            lead,
-            rail_y,
-            rail_normal_y,
-            rail_normal_z,
-            rail_curvature,
-            found[v],
-        )
-    _assign_slots(
-        found,
-        found_centre,
-        n_valleys,
-        reference,
-        reference_centre,
-        nominal_radius,
-        out,
-        centre_out,
-    )
-    # The vertical gap above was minimised over the samples only; the refined normal clearance
-    # of the touching candidate is a little off zero. Move the wheel along the vertical so that
-    # it is exactly zero, and shift every candidate's clearance by the same motion.
+
+
+@_table_step
+def _settle_touching(h0, out):
+    """h0 with the touching candidate's clearance exactly zero, and ``out``'s clearances moved
+    with it.
+
+    The vertical gap that gave h0 was minimised over the samples only; the refined normal
+    clearance of the touching candidate is a little off zero. The wheel moves along the
+    vertical so that it is exactly zero, and every candidate's clearance by the same motion.
+    """
     touching = 0
     for slot in range(1, N_SLOTS):
         if out[slot, Q_CLEARANCE] < out[touching, Q_CLEARANCE]:
@@ -471,7 +496,7 @@ def wheel_on_rail(
     return h0
 
 
-@kernel(nrt=True)
+@_table_step_nrt
 def _gap_valleys(distance, valley_index, valley_rise, valley_share, valley_link, valley_region):
     """Separate valleys of the normal gap ``distance`` (inf: not a candidate) along the wheel.
 
@@ -484,10 +509,41 @@ def _gap_valleys(distance, valley_index, valley_rise, valley_share, valley_link,
     slot matching: REGION_DEPTH above the floor, but not over its ridges) and returns their
     number: at most N_SLOTS.
     """
-    n = distance.size
     floor = np.empty(MAX_VALLEYS, dtype=np.int64)
     depth = np.empty(MAX_VALLEYS)
     ridge = np.empty(MAX_VALLEYS)  # ridge[k]: the highest gap between valley k and k + 1
+    count = _sampled_valleys(distance, floor, depth, ridge)
+    count = _merge_shallow_valleys(floor, depth, ridge, count)
+    rise_of = np.empty(MAX_VALLEYS)
+    parent_of = np.empty(MAX_VALLEYS, dtype=np.int64)
+    below_of = np.empty(MAX_VALLEYS)
+    _valley_parents(depth, ridge, count, rise_of, parent_of, below_of)
+    share_of = np.zeros(MAX_VALLEYS)
+    link_of = np.zeros(MAX_VALLEYS, dtype=np.int64)  # 1: the rise is towards the parent
+    _ridge_shares(parent_of, below_of, count, rise_of, share_of, link_of)
+    region_of = np.empty(MAX_VALLEYS)
+    for v in range(count):
+        region_of[v] = depth[v] + REGION_DEPTH
+        if v > 0:
+            region_of[v] = min(region_of[v], ridge[v - 1])
+        if v < count - 1:
+            region_of[v] = min(region_of[v], ridge[v])
+    count = _keep_strongest_valleys(floor, depth, rise_of, share_of, link_of, region_of, count)
+    for v in range(count):
+        valley_index[v] = floor[v]
+        valley_rise[v] = rise_of[v]
+        valley_share[v] = share_of[v]
+        valley_link[v] = link_of[v]
+        valley_region[v] = region_of[v]
+    return count
+
+
+@_table_step
+def _sampled_valleys(distance, floor, depth, ridge):
+    """The floors of the gap along the wheel samples (``floor``: sample, ``depth``: gap) and
+    the highest gap between neighbouring floors (``ridge``, inf across a non-candidate);
+    returns their number, at most MAX_VALLEYS."""
+    n = distance.size
     count = 0
     highest = -np.inf  # highest gap since the last floor (inf across a non-candidate)
     for j in range(n):
@@ -515,9 +571,14 @@ def _gap_valleys(distance, valley_index, valley_rise, valley_share, valley_link,
         depth[count] = d
         count += 1
         highest = d
-    # merge each valley whose ridge to a neighbour rises less than MERGE_RIDGE above its floor
-    # into that neighbour (the lower pair first): it is part of the other's contact region at
-    # any working approach
+    return count
+
+
+@_table_step
+def _merge_shallow_valleys(floor, depth, ridge, count):
+    """Merge each valley whose ridge to a neighbour rises less than MERGE_RIDGE above its floor
+    into that neighbour (the lower pair first): it is part of the other's contact region at
+    any working approach. Returns the number of valleys left."""
     while count > 1:
         lowest = np.inf
         k_low = -1
@@ -538,13 +599,16 @@ def _gap_valleys(distance, valley_index, valley_rise, valley_share, valley_link,
         for k in range(drop, count - 2):
             ridge[k] = ridge[k + 1]
         count -= 1
-    # rise (prominence): the climb from each floor to the ridge towards the nearest deeper
-    # valley on either side, the lower of the two (inf for the deepest): once the approach
-    # floods that ridge the two regions are one (merge tree of the interpenetration). That
-    # deeper valley is the parent, ``below`` how much deeper it is.
-    rise_of = np.empty(MAX_VALLEYS)
-    parent_of = np.empty(MAX_VALLEYS, dtype=np.int64)
-    below_of = np.empty(MAX_VALLEYS)
+    return count
+
+
+@_table_step
+def _valley_parents(depth, ridge, count, rise_of, parent_of, below_of):
+    """Rise (prominence): the climb from each floor to the ridge towards the nearest deeper
+    valley on either side, the lower of the two (inf for the deepest): once the approach
+    floods that ridge the two regions are one (merge tree of the interpenetration). That
+    deeper valley is the parent (``parent_of``, -1 for none), ``below_of`` how much deeper it
+    is."""
     for v in range(count):
         prominence = np.inf
         parent = -1
@@ -566,17 +630,22 @@ def _gap_valleys(distance, valley_index, valley_rise, valley_share, valley_link,
         rise_of[v] = prominence
         parent_of[v] = parent
         below_of[v] = depth[v] - depth[parent] if parent >= 0 else np.inf
-    # share of the interpenetration above that ridge which a valley leaves to the other one:
-    # all of it for a valley well above its parent (the parent's floor carries the joined
-    # region), half of it for two floors level (so nothing jumps when their depths cross),
-    # smoothstep over LEVEL_BAND in between, and all of it again as the ridge sinks to the
-    # build-time merge (so the merge is continuous; the price: where two floors whose ridge
-    # rises less than 2 MERGE_RIDGE cross in depth, the shares jump); the parent-less
-    # (deepest) valley leaves its most level child the complement, over the same ridge (rise
-    # measured from its own floor), so
-    # the shares of a pair always add up to one: nothing counted twice, nothing lost
-    share_of = np.zeros(MAX_VALLEYS)
-    link_of = np.zeros(MAX_VALLEYS, dtype=np.int64)  # 1: the rise is towards the parent
+
+
+@_table_step
+def _ridge_shares(parent_of, below_of, count, rise_of, share_of, link_of):
+    """Share of the interpenetration above its ridge which a valley leaves to the other one.
+
+    All of it for a valley well above its parent (the parent's floor carries the joined
+    region), half of it for two floors level (so nothing jumps when their depths cross),
+    smoothstep over LEVEL_BAND in between, and all of it again as the ridge sinks to the
+    build-time merge (so the merge is continuous; the price: where two floors whose ridge
+    rises less than 2 MERGE_RIDGE cross in depth, the shares jump); the parent-less (deepest)
+    valley leaves its most level child the complement, over the same ridge (its ``rise_of``
+    becomes that ridge's rise from its own floor), so the shares of a pair always add up to
+    one: nothing counted twice, nothing lost. ``link_of``: 1 where the rise is towards the
+    parent.
+    """
     for v in range(count):
         if parent_of[v] >= 0:
             # a valley about to be merged (rise towards MERGE_RIDGE) leaves everything to its
@@ -594,17 +663,15 @@ def _gap_valleys(distance, valley_index, valley_rise, valley_share, valley_link,
         if child >= 0:
             rise_of[v] = rise_of[child] + below_of[child]
             share_of[v] = 1.0 - share_of[child]
-    region_of = np.empty(MAX_VALLEYS)
-    for v in range(count):
-        region_of[v] = depth[v] + REGION_DEPTH
-        if v > 0:
-            region_of[v] = min(region_of[v], ridge[v - 1])
-        if v < count - 1:
-            region_of[v] = min(region_of[v], ridge[v])
-    # at most N_SLOTS valleys: the ones that can carry least go, i.e. the smallest of the
-    # penetration their patch can reach (its rise, for a valley that leaves all above its
-    # ridge to its parent) and the approach left before they come within reach (a valley
-    # farther than LOOKUP_FAR_CLEARANCE from the rail carries nothing)
+
+
+@_table_step
+def _keep_strongest_valleys(floor, depth, rise_of, share_of, link_of, region_of, count):
+    """At most N_SLOTS valleys: the ones that can carry least go, i.e. the smallest of the
+    penetration their patch can reach (its rise, for a valley that leaves all above its
+    ridge to its parent) and the approach left before they come within reach (a valley
+    farther than LOOKUP_FAR_CLEARANCE from the rail carries nothing). Returns the number
+    kept."""
     while count > N_SLOTS:
         worst = 0
         worst_score = np.inf
@@ -622,16 +689,10 @@ def _gap_valleys(distance, valley_index, valley_rise, valley_share, valley_link,
             link_of[k] = link_of[k + 1]
             region_of[k] = region_of[k + 1]
         count -= 1
-    for v in range(count):
-        valley_index[v] = floor[v]
-        valley_rise[v] = rise_of[v]
-        valley_share[v] = share_of[v]
-        valley_link[v] = link_of[v]
-        valley_region[v] = region_of[v]
     return count
 
 
-@kernel
+@_table_step
 def _merge_weight(rise):
     """0 for a sampled ridge rise at MERGE_RIDGE (where the build merges the valley into its
     parent), 1 from 2 MERGE_RIDGE on (smoothstep): how much of its own a valley keeps."""
@@ -639,7 +700,7 @@ def _merge_weight(rise):
     return x * x * (3.0 - 2.0 * x)
 
 
-@kernel
+@_table_step
 def _stored_rise(rise, refined_rise, towards_parent):
     """Q_RIDGE_RISE of a valley whose sampled rise is ``rise`` and whose rise above its refined
     (sub-sample) floor is ``refined_rise``: FAR_CLEARANCE for a valley alone (no ridge to
@@ -652,7 +713,7 @@ def _stored_rise(rise, refined_rise, towards_parent):
     return refined_rise * _merge_weight(rise)
 
 
-@kernel
+@_table_step
 def _region_centre(distance, j_floor, level, wheel_y):
     """Wheel y of the gap-weighted centre of the region of a floor: where the gap is below
     ``level`` (REGION_DEPTH above the floor, at most its ridges: see ``_gap_valleys``)."""
@@ -674,7 +735,7 @@ def _region_centre(distance, j_floor, level, wheel_y):
     return moment / total
 
 
-@kernel
+@_table_step
 def _valley_quantities(
     j_min,
     rise,
@@ -684,21 +745,17 @@ def _valley_quantities(
     rail_index,
     rail_t,
     nominal_radius,
-    wheel_y,
-    wheel_z,
-    wheel_normal_z,
-    wheel_curvature,
+    wheel,
+    rail,
     lead,
-    rail_y,
-    rail_normal_y,
-    rail_normal_z,
-    rail_curvature,
     row,
 ):
     """The Q_* quantities of the valley whose floor is wheel sample ``j_min`` into ``row``
     (``rise``, ``share``, ``link``: its ridge rise from the samples, the share it leaves above
     that ridge, 1 if the ridge is towards its parent: see ``_gap_valleys``; ``lead``: each
     wheel sample's contact lead on the yawed wheel)."""
+    wheel_y, wheel_z, _, wheel_normal_z, wheel_curvature = wheel
+    rail_y, _, rail_normal_y, rail_normal_z, rail_curvature = rail
     n = distance.size
     m = rail_y.size
     best = distance[j_min]
@@ -754,7 +811,7 @@ def _valley_quantities(
     row[Q_LEAD] = (1 - w) * lead[j_min] + w * lead[j_other]
 
 
-@kernel
+@_table_step
 def _empty_slot(nominal_radius, row):
     """A slot with no patch: clearance FAR_CLEARANCE, neutral geometry."""
     row[Q_CLEARANCE] = FAR_CLEARANCE
@@ -770,7 +827,7 @@ def _empty_slot(nominal_radius, row):
     row[Q_RIDGE_SHARE] = 1.0
 
 
-@kernel
+@_table_step
 def _strength(row):
     """How much load a candidate's own patch can take, for the order of the slot matching: its
     ridge rise (the penetration it keeps) plus the share of the joined region above the ridge
@@ -783,7 +840,7 @@ def _strength(row):
     return min(keeps, LOOKUP_FAR_CLEARANCE - row[Q_CLEARANCE])
 
 
-@kernel(nrt=True)
+@_table_step_nrt
 def _assign_slots(
     found, found_centre, n_found, reference, reference_centre, nominal_radius, out, centre_out
 ):
@@ -873,16 +930,8 @@ def _build_table(
     yaw_grid,
     taping_half_distance,
     nominal_radius,
-    wheel_y,
-    wheel_z,
-    wheel_normal_y,
-    wheel_normal_z,
-    wheel_curvature,
-    rail_y,
-    rail_z,
-    rail_normal_y,
-    rail_normal_z,
-    rail_curvature,
+    wheel,
+    rail,
 ):
     # Serial: with ``parallel=True`` and prange the build took 0.61 s instead of 0.58 s on this
     # 2-core machine and compiling it 6.5 s instead of 5.1 s; the tables are kept on disk anyway.
@@ -924,18 +973,7 @@ def _build_table(
                     refs[1, 0], refs[1, 1], refs[1, 2] = i, k_tilt, m
                     refs[2, 0], refs[2, 1], refs[2, 2] = i - 1, k, m
                 refs[0, 0], refs[0, 1], refs[0, 2] = (i if m > 0 else -1), k, m - 1
-                for r in range(3):
-                    i_ref, k_ref, m_ref = refs[r, 0], refs[r, 1], refs[r, 2]
-                    exists = i_ref >= 0
-                    for slot in range(N_SLOTS):
-                        for q in range(N_QUANTITIES):
-                            if exists:
-                                reference[r, slot, q] = values[slot, q, i_ref, k_ref, m_ref]
-                            else:
-                                reference[r, slot, q] = FAR_CLEARANCE if q == Q_CLEARANCE else 0.0
-                        reference_centre[r, slot] = (
-                            centres[slot, i_ref, k_ref, m_ref] if exists else 0.0
-                        )
+                _load_references(values, centres, refs, reference, reference_centre)
                 for slot in range(N_SLOTS):
                     centre_out[slot] = centres[slot, i, k, m]
                 height[i, k, m] = wheel_on_rail(
@@ -944,16 +982,8 @@ def _build_table(
                     yaw_grid[m],
                     taping_half_distance,
                     nominal_radius,
-                    wheel_y,
-                    wheel_z,
-                    wheel_normal_y,
-                    wheel_normal_z,
-                    wheel_curvature,
-                    rail_y,
-                    rail_z,
-                    rail_normal_y,
-                    rail_normal_z,
-                    rail_curvature,
+                    wheel,
+                    rail,
                     reference,
                     reference_centre,
                     out,
@@ -964,6 +994,23 @@ def _build_table(
                         values[slot, q, i, k, m] = out[slot, q]
                     centres[slot, i, k, m] = centre_out[slot]
     return values, height, centres
+
+
+@_table_step
+def _load_references(values, centres, refs, reference, reference_centre):
+    """The candidates and region centres of the reference nodes ``refs`` (rows of (u, tilt,
+    yaw) indices; u index -1: no such node, all slots empty) into ``reference`` and
+    ``reference_centre`` (see :func:`wheel_on_rail`)."""
+    for r in range(refs.shape[0]):
+        i_ref, k_ref, m_ref = refs[r, 0], refs[r, 1], refs[r, 2]
+        exists = i_ref >= 0
+        for slot in range(N_SLOTS):
+            for q in range(N_QUANTITIES):
+                if exists:
+                    reference[r, slot, q] = values[slot, q, i_ref, k_ref, m_ref]
+                else:
+                    reference[r, slot, q] = FAR_CLEARANCE if q == Q_CLEARANCE else 0.0
+            reference_centre[r, slot] = centres[slot, i_ref, k_ref, m_ref] if exists else 0.0
 
 
 @kernel(entry=True)
@@ -1019,6 +1066,10 @@ def lookup(u0, du, tilt0, dtilt, dyaw, values, height, u, tilt, yaw, out):
     w01 = (1 - fx) * fy
     w11 = fx * fy
     g0 = 1.0 - f_yaw
+    # The trilinear sum is written out three times (the clearance first, then every quantity,
+    # the height) rather than called: this runs for every wheel at every right-hand side, where
+    # a call per quantity would cost (the closest-point search, called per wheel sample from
+    # its own function, made the table build 13 % slower).
     for slot in range(values.shape[3]):
         clearance = g0 * (
             w00 * values[i, k, m, slot, Q_CLEARANCE]
@@ -1234,20 +1285,23 @@ class _SideModel:
             return PART_TREAD
         return PART_FLANGE if wheel_y >= self.flange_tip_y else PART_BACK
 
-    def kernel_args(self) -> tuple:
-        w, r = self.wheel_samples, self.rail_samples
-        return (
-            w.y,
-            w.z,
-            w.normal_y,
-            w.normal_z,
-            w.convex_curvature,
-            r.y,
-            r.z,
-            r.normal_y,
-            r.normal_z,
-            r.convex_curvature,
-        )
+    def kernel_args(self) -> tuple[tuple[np.ndarray, ...], tuple[np.ndarray, ...]]:
+        """(wheel, rail): each the samples' (y, z, normal_y, normal_z, convex_curvature)."""
+        return _kernel_samples(self.wheel_samples), _kernel_samples(self.rail_samples)
+
+
+def _kernel_samples(samples: ProfileSamples) -> tuple[np.ndarray, ...]:
+    return (
+        samples.y, samples.z, samples.normal_y, samples.normal_z, samples.convex_curvature
+    )
+
+
+def _same_arrays(a, b) -> bool:
+    """Whether two (nested tuples of) arrays hold the same numbers, dtypes and shapes."""
+    if isinstance(a, tuple) or isinstance(b, tuple):
+        return (isinstance(a, tuple) and isinstance(b, tuple) and len(a) == len(b)
+                and all(_same_arrays(x, y) for x, y in zip(a, b, strict=True)))
+    return a.dtype == b.dtype and np.array_equal(a, b)
 
 
 @dataclass
@@ -1312,10 +1366,7 @@ class ContactGeometry:
             for done, arrays in built:
                 # the same numbers in (a symmetric wheelset on symmetric rails: each side in
                 # its canonical sense): the same table out, without building it again (1.7 s)
-                if len(done) == len(arguments) and all(
-                    a.dtype == b.dtype and np.array_equal(a, b)
-                    for a, b in zip(done, arguments, strict=True)
-                ):
+                if _same_arrays(done, arguments):
                     values, height, centres = (array.copy() for array in arrays)
                     break
             else:
@@ -1462,11 +1513,6 @@ class ContactGeometry:
         """The table of the "left" or "right" wheel."""
         return self.left if side == "left" else self.right
 
-    def wheel_height(self, side: str, wheel_y: float) -> float:
-        """Canonical height z of the wheel profile at its lateral coordinate (from the samples)."""
-        samples = self._sides[side].wheel_samples
-        return float(np.interp(wheel_y, samples.y, samples.z))
-
     def sweep(self, y_values: np.ndarray, **kwargs: bool) -> RigidSweep:
         """Rigid solution over lateral displacements; z relative to its value at y = 0."""
         results = [self.rigid(float(y), **kwargs) for y in y_values]
@@ -1569,10 +1615,6 @@ class RigidSweep:
             left=side("left"),
             right=side("right"),
         )
-
-    @property
-    def contact_angle_difference(self) -> np.ndarray:
-        return self.left["contact_angle"] - self.right["contact_angle"]
 
     def flange_contact_onset(
         self, min_contact_angle: float = np.radians(45.0)

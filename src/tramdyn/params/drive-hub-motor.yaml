@@ -264,12 +264,18 @@ edcs:
       (barbera2014 4.3.2), the kinematic difference of a curve (0.45 rad/s at 36 km/h on 100 m)
       does not; 'absolute' averages |w_L - w_R| instead
   criterion:
-    value: paper
+    value: tolerant
     source: >-
-      barbera2014 4.3.2 and 5 (on when the moving average falls below the threshold);
-      'improved': the average over tangent_window below the threshold for tangent_time
-      without a break; 'tolerant': the same, but an excursion above the threshold shorter
-      than tangent_window neither counts nor breaks it (docs/drive.md, section 4)
+      assumption: (issue 18, docs/drive.md section 9) 'tolerant' is the only criterion that
+      keeps the shaft off across the tangent of a reverse curve and on after the last curve
+      over the whole envelope (1919 of 1920 bogie runs in the strict reading, against 1888
+      'improved' and 'paper' 1920 but with one pair per arc of a reverse curve, 60 of 240
+      strict); it costs about 1.5 s more with the shaft off after each curve. 'paper':
+      barbera2014 4.3.2 and 5 (on when the 2 s moving average falls below the threshold), the
+      criterion of the presets that reproduce the paper (edcs, edcs-braking); 'improved': the
+      average over tangent_window below the threshold for tangent_time without a break;
+      'tolerant': the same, but an excursion above the threshold shorter than tangent_window
+      neither counts nor breaks it (docs/drive.md, section 4)
   tangent_window:
     value: 0.5
     unit: "s"
@@ -285,6 +291,14 @@ edcs:
       before the shaft comes on; delay after the exit 2.8-3.2 s (2.5 s after a transition), inside the issue-18 band:
       on within 3.5 s after the exit, and off through the tangents between reverse curves of
       the envelope (20 m at 7.07 m/s: 2.83 s) (docs/drive.md)
+  sample_time:
+    value: 0.0005
+    unit: "s"
+    source: >-
+      assumption: the paper gives no sample period of the logic; 0.5 ms (2 kHz) is the fixed
+      step at which the engine ran it before the error-controlled integrator (issue 19), so the
+      switching instants keep that resolution. Used with adaptive steps only: the fixed-step
+      methods run the logic at every step, as before
 
 design:
   wheel_radius:

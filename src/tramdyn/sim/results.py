@@ -255,6 +255,10 @@ def run_attributes(sim, meta: dict) -> dict:
         "vehicle": sim.vehicle.name,
         "load": sim.vehicle.load,
     }
+    # step statistics (every method) and the error-controlled method's settings
+    for key in STEP_ATTRS:
+        if key in meta:
+            attrs[key] = meta[key]
     attrs["run_end"] = meta.get("run_end", "duration")
     if "edcs_events_lost" in meta:  # edcs runs: switchings past the buffer's capacity
         attrs["edcs_events_lost"] = int(meta["edcs_events_lost"])
@@ -394,6 +398,15 @@ def _add_stops(data: xr.Dataset, sim, stop_times: np.ndarray) -> None:
         ("stop",), stop_times[:, 0], _a("s", "time the vehicle came to rest at the stop"))
     data["stop_departure_time"] = xr.Variable(
         ("stop",), stop_times[:, 1], _a("s", "time the driver left the stop"))
+
+
+#: optional run attributes: step statistics (accepted and rejected steps, smallest and largest
+#: step [s], ...) and the tolerances of the error-controlled method
+STEP_ATTRS = (
+    "n_accepted", "n_rejected", "n_factorizations", "n_landings", "n_edcs_redos", "min_step_s",
+    "min_free_step_s", "max_step_s", "rtol", "atol_positions", "atol_velocities", "atol_spins",
+    "atol_drive", "max_step_setting_s", "edcs_sample_time_s", "driver_sample_time_s",
+)
 
 
 def _a(units: str, long_name: str) -> dict:
