@@ -53,13 +53,15 @@ def test_an_inner_kernel_called_with_literals_compiles_once_and_python_gets_the_
 
 CHECK_RUN = """
 import gc, json
-from tramdyn.kernel import InnerKernelDispatcher, KernelDispatcher
+from numba.core.registry import CPUDispatcher
+from tramdyn.kernel import InnerKernelDispatcher
 from tramdyn.scenarios.build import build_simulation
 from tramdyn.scenarios.schema import load_scenario
 build_simulation(load_scenario("edcs", ["vehicle.name=module-a", "duration=0.01"])).run()
 report = {"several": {}, "twice": []}
-for obj in gc.get_objects():
-    if isinstance(obj, KernelDispatcher) and obj.overloads:
+for obj in gc.get_objects():  # every numba function of tramdyn, @kernel or not
+    if (isinstance(obj, CPUDispatcher) and obj.overloads
+            and obj.py_func.__module__.startswith("tramdyn")):
         name = obj.py_func.__module__ + "." + obj.py_func.__qualname__
         if len(obj.overloads) > 1:
             report["several"][name] = [str(sig) for sig in obj.overloads]
