@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from numba.core import config
+from numba.core.caching import NullCache
 
 from tramdyn.kernel import InnerKernelDispatcher, KernelDispatcher, kernel
 
@@ -28,6 +29,12 @@ def _sum_of_scaled(values):
     for v in values:
         total += _scaled(v, 2) + _scaled(v, 3)  # literal factors: Literal[int](2), (3)
     return total
+
+
+# compiled afresh in every session: a caller loaded from numba's cache holds its callee's code
+# and leaves the callee uncompiled, which this test looks at
+_scaled._cache = NullCache()
+_sum_of_scaled._cache = NullCache()
 
 
 def test_an_inner_kernel_called_with_literals_compiles_once_and_python_gets_the_same_numbers():

@@ -310,9 +310,10 @@ def _hash_values(digest, value) -> None:
     """Feed ``value`` (arrays, numbers, strings, nested tuples and lists of them) to
     ``digest``, with its types and shapes."""
     if isinstance(value, np.ndarray):
-        array = np.ascontiguousarray(value)
+        array = np.ascontiguousarray(value)  # the array itself when contiguous (no copy)
         digest.update(f"array {array.dtype.str} {array.shape}".encode())
-        digest.update(array.tobytes())
+        # its buffer as it is: tobytes() copied the 10 MB contact tables on every run
+        digest.update(memoryview(array.reshape(-1)).cast("B"))
     elif isinstance(value, (tuple, list)):
         digest.update(f"sequence {len(value)}".encode())
         for item in value:
