@@ -270,7 +270,7 @@ def yawed_envelope(
     return y, z, lead
 
 
-@numba.njit(cache=True)
+@kernel(entry=True, nrt=True)
 def wheel_on_rail(
     u,
     tilt,
@@ -923,7 +923,7 @@ def _assign_slots(
         centre_out[slot_of[v]] = found_centre[v]
 
 
-@numba.njit(cache=True)
+@kernel(entry=True, nrt=True)
 def _build_table(
     u_grid,
     tilt_grid,
@@ -948,6 +948,10 @@ def _build_table(
     reference = np.empty((3, N_SLOTS, N_QUANTITIES))
     reference_centre = np.zeros((3, N_SLOTS))
     refs = np.empty((3, 3), dtype=np.int64)  # (u, tilt, yaw) index of each reference node
+    # the node's patch centres, contiguous: passing the strided centres[:, i, k, m] compiled
+    # wheel_on_rail and _assign_slots a second time (for that layout) besides the contiguous
+    # one of ContactGeometry.exact
+    centre_out = np.empty(N_SLOTS)
     middle = nt // 2
     for m in range(ny):
         for column in range(nt):
@@ -970,6 +974,8 @@ def _build_table(
                     refs[2, 0], refs[2, 1], refs[2, 2] = i - 1, k, m
                 refs[0, 0], refs[0, 1], refs[0, 2] = (i if m > 0 else -1), k, m - 1
                 _load_references(values, centres, refs, reference, reference_centre)
+                for slot in range(N_SLOTS):
+                    centre_out[slot] = centres[slot, i, k, m]
                 height[i, k, m] = wheel_on_rail(
                     u_grid[i],
                     tilt_grid[k],
@@ -981,11 +987,12 @@ def _build_table(
                     reference,
                     reference_centre,
                     out,
-                    centres[:, i, k, m],
+                    centre_out,
                 )
                 for slot in range(N_SLOTS):
                     for q in range(N_QUANTITIES):
                         values[slot, q, i, k, m] = out[slot, q]
+                    centres[slot, i, k, m] = centre_out[slot]
     return values, height, centres
 
 
@@ -1006,7 +1013,7 @@ def _load_references(values, centres, refs, reference, reference_centre):
             reference_centre[r, slot] = centres[slot, i_ref, k_ref, m_ref] if exists else 0.0
 
 
-@kernel
+@kernel(entry=True)
 def lookup(u0, du, tilt0, dtilt, dyaw, values, height, u, tilt, yaw, out):
     """Trilinear interpolation of one wheel's table at (u, tilt, yaw); returns h0.
 
@@ -1289,6 +1296,14 @@ def _kernel_samples(samples: ProfileSamples) -> tuple[np.ndarray, ...]:
     )
 
 
+def _same_arrays(a, b) -> bool:
+    """Whether two (nested tuples of) arrays hold the same numbers, dtypes and shapes."""
+    if isinstance(a, tuple) or isinstance(b, tuple):
+        return (isinstance(a, tuple) and isinstance(b, tuple) and len(a) == len(b)
+                and all(_same_arrays(x, y) for x, y in zip(a, b, strict=True)))
+    return a.dtype == b.dtype and np.array_equal(a, b)
+
+
 @dataclass
 class ContactGeometry:
     """A wheelset on a track: placement of both wheels and their contact-geometry tables.
@@ -1345,10 +1360,20 @@ class ContactGeometry:
         tilt_grid = np.linspace(-grid.roll_range, grid.roll_range, grid.roll_steps)
         yaw_grid = np.linspace(0.0, grid.yaw_range, grid.yaw_steps)
         tables = {}
+        built: list[tuple[tuple, tuple]] = []  # (kernel arguments, table arrays) per build
         for side, model in sides.items():
-            values, height, centres = _build_table(
-                u_grid, tilt_grid, yaw_grid, d, wheelset.nominal_radius, *model.kernel_args()
-            )
+            arguments = model.kernel_args()
+            for done, arrays in built:
+                # the same numbers in (a symmetric wheelset on symmetric rails: each side in
+                # its canonical sense): the same table out, without building it again (1.7 s)
+                if _same_arrays(done, arguments):
+                    values, height, centres = (array.copy() for array in arrays)
+                    break
+            else:
+                values, height, centres = _build_table(
+                    u_grid, tilt_grid, yaw_grid, d, wheelset.nominal_radius, *arguments
+                )
+                built.append((arguments, (values, height, centres)))
             if not np.all(np.isfinite(height)):
                 raise ComputationError(
                     f"contact geometry: the {side} wheel finds no rail below it over part of "

@@ -455,7 +455,7 @@ def _driver_samples(t, state, driver, control, settings):
     return changed
 
 
-@kernel
+@kernel(entry=True)
 def run_adaptive(
     t,
     t_end,

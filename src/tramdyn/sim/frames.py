@@ -109,7 +109,7 @@ def fill_frames(s_vehicle, V, q, v, body_kind, body_x0, body_cg, track_arrays, f
         frame_rates(b, V, q, v, body_kind[b] == BODY_AXLE, body_cg[b], frames)
 
 
-@kernel
+@kernel(entry=True)
 def rest_velocities(q, v, s_vehicle, V, body_kind, body_x0, body_cg, track_arrays):
     """Velocity states ``v`` (6 per body) of bodies at rest relative to their frames at the
     coordinates ``q``: ρ' = 0 and no relative rotation, i.e. w = ω_f × ρ and Ω = ω_f."""

@@ -472,7 +472,7 @@ def _on_limit(torque_reference, torque_limit):
     return 1.0 if abs(torque_reference) >= torque_limit else 0.0
 
 
-@kernel
+@kernel(inline=True)
 def _start_of_step(
     t, state, dt, k1, args, diagnostics, counters, edcs_on, edcs, wheel_speed, torque_request,
     bogie_authority, safety, driver,
@@ -551,7 +551,7 @@ def _start_of_step(
     return 0, changed
 
 
-@kernel
+@kernel(entry=True)
 def run_chunk(
     method,
     t,

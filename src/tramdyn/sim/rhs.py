@@ -432,7 +432,7 @@ def spin_derivatives(axles, spin_acc, layout, dstate):
             dstate[layout.spins + k_right] = spin_acc[k_right] / axles.spin_inertia[a, 1]
 
 
-@kernel
+@kernel(entry=True)
 def rhs(
     t,
     state,
