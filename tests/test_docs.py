@@ -55,6 +55,26 @@ def test_every_generator_script_exists_and_unknown_names_are_refused():
         docs.regenerate(ROOT, ["no-such-page"])
 
 
+def test_every_generator_script_imports():
+    """Each generator's module-level imports resolve (a name it takes from bench/ or tests/ that
+    was renamed fails here, not an hour into ``tramdyn docs``); in a child process, because the
+    scripts put folders on sys.path."""
+    import subprocess
+    import sys
+
+    scripts = sorted({g.script for g in docs.GENERATORS if g.script is not None})
+    probe = (
+        "import importlib.util, sys\n"
+        "for path in sys.argv[1:]:\n"
+        "    spec = importlib.util.spec_from_file_location('generator_probe', path)\n"
+        "    spec.loader.exec_module(importlib.util.module_from_spec(spec))\n"
+    )
+    paths = [str(ROOT / "docs" / "validation" / script) for script in scripts]
+    done = subprocess.run([sys.executable, "-c", probe, *paths], capture_output=True, text=True,
+                          cwd=ROOT, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+
+
 def test_a_generator_that_needs_input_is_skipped_without_it(tmp_path):
     outcome = docs.regenerate(ROOT, ["line"], echo=lambda _: None)
     assert outcome["line"].startswith("skipped: needs --input line=DIR")

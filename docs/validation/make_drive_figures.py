@@ -22,9 +22,9 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]
-sys.path.insert(0, str(REPO / "bench"))
+sys.path.insert(0, str(REPO))  # the bench package
 
-from bench_engine import machine  # noqa: E402
+from bench.report import machine_summary  # noqa: E402
 
 from tramdyn.drive.parameters import load_drive  # noqa: E402
 from tramdyn.io import atomic_path, write_text_atomic  # noqa: E402
@@ -817,7 +817,7 @@ def cost_section(first_edcs_wall: float, first_steps: int) -> dict:
         "overhead": overhead,
         "median_overhead": median_overhead,
         "load": load,
-        "machine": machine(),
+        "machine": machine_summary(),
         "ok": overhead <= COST_LIMIT and steps["edcs"] == steps["irw"],
     }
 

@@ -24,9 +24,10 @@ from scipy.signal import find_peaks
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]
 sys.path.insert(0, str(REPO / "tests" / "sim"))
-sys.path.insert(0, str(REPO / "bench"))
+sys.path.insert(0, str(REPO))  # the bench package
 
-from bench_engine import machine, measure  # noqa: E402
+from bench.bench_engine import measure  # noqa: E402
+from bench.report import machine_summary  # noqa: E402
 from test_wheelset import GAUGE, cone_geometry, single_axle, zero_crossings  # noqa: E402
 
 from tramdyn.io import atomic_path, write_text_atomic  # noqa: E402
@@ -638,7 +639,7 @@ def speed() -> dict:
         for vehicle in ("module-a", "tram35")
         for mode in MODES
     ]
-    return {"rows": rows, "machine": machine(), "load": load, "cold": cold_start()}
+    return {"rows": rows, "machine": machine_summary(), "load": load, "cold": cold_start()}
 
 
 # -- page -------------------------------------------------------------------------------------
