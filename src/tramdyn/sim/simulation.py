@@ -15,6 +15,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 from scipy.optimize import root
@@ -392,6 +393,73 @@ def _equilibrium_cache_file(sim: Simulation, fixed: dict[int, float] | None) -> 
     except OSError:
         return None
     return folder.parent.parent / "equilibrium" / folder.name / f"{digest.hexdigest()[:24]}.npy"
+
+
+@dataclass
+class _FixedRun:
+    """The arrays of one fixed-step run (:meth:`Simulation._run`), made before its first step;
+    the kernel (:func:`tramdyn.sim.integrate.run_chunk`) mutates those of the state it carries
+    from step to step (Jacobian state, counters, EDCS, authorities, safety, driver)."""
+
+    dt: float  #: the step [s]
+    n_steps: int
+    record_every: int  #: steps between two records
+    n_records: int
+    chunk: int  #: steps between two progress reports
+    method: int  #: METHOD_ROSENBROCK or METHOD_RK4
+    rosenbrock: bool
+    work: tuple  #: the kernel's work arrays (k1, k2, k3, k4, stage, diagnostics)
+    blocks: tuple  #: per-axle Jacobian blocks and their factors
+    tableau: tuple
+    refresh_every: int  #: steps between two updates of the Jacobian blocks
+    jacobian: tuple  #: :meth:`Simulation._jacobian_state`
+    counters: np.ndarray
+    edcs_on: bool
+    buffers: object  #: tramdyn.drive.edcs.EdcsBuffers
+    edcs: tuple  #: :meth:`Simulation._edcs_arguments`
+    bogie_authority: np.ndarray
+    safety: tuple  #: :meth:`Simulation._safety_arguments`
+    driver_on: bool
+    driver: tuple  #: :meth:`Simulation._driver_arguments`
+    recorded_driver: np.ndarray  #: the driver states recorded
+
+
+@dataclass
+class _AdaptiveRun:
+    """The arrays of one error-controlled run (:meth:`Simulation._run_adaptive`) that no step
+    mutates (but the authorities per bogie), made before its first step."""
+
+    interval: float  #: between two records [s]
+    n_records: int
+    chunk_records: int  #: the most records one call of the kernel can make
+    sample_time: float  #: of the EDCS [s]
+    driver_on: bool
+    driver_time: float  #: the speed-profile driver's sample time [s] (1 without one)
+    settings: np.ndarray  #: tramdyn.sim.adaptive P_* and the step-size controller
+    tableau: tuple
+    tolerance: tuple  #: (atol, rtol) per state
+    position_stops: np.ndarray
+    time_stops: np.ndarray
+    blocks: tuple
+    edcs_on: bool
+    bogie_authority: np.ndarray
+    recorded_driver: np.ndarray
+    n_samples: int  #: EDCS samples of the run (they bound its events)
+
+
+class _AdaptiveParts(NamedTuple):
+    """What one error-controlled run mutates, in the kernel's argument order after the EDCS
+    buffers (:func:`tramdyn.sim.adaptive.run_adaptive`)."""
+
+    buffers: object  #: tramdyn.drive.edcs.EdcsBuffers
+    edcs: tuple
+    sampling: tuple
+    control: np.ndarray
+    work: tuple
+    stops: tuple
+    jacobian: tuple
+    safety: tuple
+    driver: tuple
 
 
 @dataclass
@@ -942,18 +1010,194 @@ class Simulation:
             self, *held[:3], meta, held[3], driver=(held[4], stop_times) if driver_on else None,
         )
 
+    # -- steps both engines share ----------------------------------------------------------------
+    def _start_authorities(self) -> np.ndarray:
+        """Every shaft starts as the EDCS buffers do (on), also on a second run of this object
+        (the authorities are arguments of the right-hand side: the equilibrium reads them);
+        returns the authority per bogie."""
+        bogie_authority = np.full(len(self.vehicle.bogie_names), 1.0 if self.drive.motors else 0.0)
+        self.axle_authority[:] = bogie_authority[self._axle_bogie_index()]
+        return bogie_authority
+
+    def _edcs_arguments(self, buffers) -> tuple:
+        """The EDCS arguments of the kernels, over ``buffers`` (:meth:`_edcs_buffers`)."""
+        return (
+            buffers.params, buffers.state, buffers.ring, buffers.event_time, buffers.event_bogie,
+            buffers.event_kind, buffers.event_count, self._trailing_wheels(),
+            self._axle_bogie_index(), self.axle_authority,
+        )
+
+    def _safety_arguments(self, n_wheels: int) -> tuple:
+        """(Y/Q limit, distance [m], distance above the limit per wheel, speed index)."""
+        return (
+            float(self.solver.yq_limit), float(self.solver.yq_distance), np.zeros(n_wheels),
+            int(self.index_speed),
+        )
+
+    def _driver_arguments(self, on: bool, driver_state: np.ndarray, stop_times: np.ndarray,
+                          program: np.ndarray) -> tuple:
+        """The speed-profile driver's arguments of the kernels (``on`` False: placeholders the
+        kernels do not run)."""
+        params, limit_s, limit_v, stop_s, stop_dwell, _ = self._driver
+        return (
+            on, int(self.index_s), int(self.index_speed), params, limit_s, limit_v, stop_s,
+            stop_dwell, driver_state, stop_times, program, np.zeros(1), 6 * self.vehicle.n_bodies,
+        )
+
+    def _hold_start_speed(self) -> None:
+        """With the speed-profile driver: start with the torque that holds the start speed."""
+        if self.drive.speed_profile is None:
+            return
+        from tramdyn.drive.speed_profile import driver_torque_command
+        from tramdyn.drive.torque_program import A_BASE
+
+        params, driver_start = self._driver[0], self._driver[5]
+        self.program_array[A_BASE] = driver_torque_command(0.0, self.speed, params,
+                                                           driver_start.copy())
+
+    def _compile_and_start(self, probe_run: Callable[[np.ndarray], None],
+                           initial_state) -> tuple[np.ndarray, float, float]:
+        """Compile the kernels (or load them from numba's cache) first, apart from everything
+        that is timed: ``probe_run`` runs the engine a step from the initial guess; then the
+        start state (static equilibrium, or ``initial_state``). Returns (start state, compile
+        time [s], set-up time [s])."""
+        compile_start = time.perf_counter()
+        probe = self.initial_guess()
+        probe_run(probe)
+        self.evaluate(probe)
+        compile_time = time.perf_counter() - compile_start
+        setup_start = time.perf_counter()
+        state = self.equilibrium() if initial_state is None else np.array(initial_state, float)
+        return state, compile_time, time.perf_counter() - setup_start
+
+    def _run_meta(self, compile_time: float, setup_time: float, time_step: float,
+                  output_rate: float) -> dict:
+        """The results' attributes as a run starts (the run's end updates them)."""
+        return {
+            "scenario": self.scenario,
+            "config": self.config,
+            "status": "running",
+            "wall_time_s": 0.0,
+            "compile_time_s": compile_time,
+            "setup_time_s": setup_time,
+            "n_steps": 0,
+            "time_step_s": time_step,
+            "integrator": INTEGRATOR_TEXT[self.solver.method],
+            "output_rate_hz": output_rate,
+            "speed": self.speed,
+        }
+
+    def _record_buffer(self, out, window: float, interval: float, n_records: int,
+                       margin: int, meta: dict, streams: list, n_driver: int):
+        """(results stream or None, record buffer) of a run of ``n_records`` records, one each
+        ``interval`` seconds. Without ``out`` the buffer holds them all; with it, the
+        ``window`` and ``margin`` records more (what one call can record, and what a re-check
+        can rewind), never more than the whole run, and hands the rest on to the stream
+        (appended to ``streams``)."""
+        stream = None
+        if out is None:
+            rows = n_records
+        else:
+            from tramdyn.sim.results import ResultsStream
+
+            window_records = max(1, int(round(window / interval)))
+            rows = min(n_records, window_records + margin)
+            stream = ResultsStream(out, self, meta, self.drive.speed_profile is not None)
+            streams.append(stream)
+        records = RecordBuffer(
+            rows, self.n_state, 2 * self.vehicle.n_axles, N_DIAG, len(self.vehicle.bogie_names),
+            n_driver, sink=None if stream is None else stream.append,
+        )
+        return stream, records
+
+    def _past_route_end(self, state: np.ndarray) -> bool:
+        """Whether the first axle has passed the route's end (where there is one)."""
+        return (self.end_position is not None
+                and state[self.index_s] + self.front_axle_x >= self.end_position)
+
+    def _record_final_state(self, records: RecordBuffer, record_index: int, t: float,
+                            state: np.ndarray, bogie_authority: np.ndarray,
+                            driver_state: np.ndarray, recorded_driver: np.ndarray):
+        """Records the final state (after the last record instant) as record ``record_index``;
+        returns (the next record index, status of its evaluation)."""
+        _, diag, status = self.evaluate(state, t)
+        records.reserve(record_index, record_index, 1)
+        row = records.row(record_index)
+        records.time[row] = t
+        records.state[row] = state
+        records.diag[row] = diag
+        records.authority[row] = bogie_authority
+        records.driver[row] = driver_state[recorded_driver]
+        return record_index + 1, status
+
+    @staticmethod
+    def _end_meta(meta: dict, status: int, interrupted: bool, t: float, wall_start: float,
+                  counters: np.ndarray) -> str | None:
+        """Puts the attributes both engines give at the end of a run into ``meta``; returns
+        the failure text (None: no failure)."""
+        failure = "interrupted" if interrupted else STATUS_TEXT.get(status)
+        meta.update({
+            "status": "ok" if failure is None else f"failed: {failure} at t = {t:.3f} s",
+            "wall_time_s": time.perf_counter() - wall_start,
+            "n_rhs": int(counters[C_RHS]),
+            "n_jacobians": int(counters[C_JACOBIANS]),
+            "n_singular_blocks": int(counters[C_FACTOR_FAILURES]),
+        })
+        return failure
+
+    # -- the fixed-step engine -------------------------------------------------------------------
     def _run(self, progress, initial_state, out, window, streams: list, interrupts):
-        """:meth:`run`; a results stream it makes is appended to ``streams``; Ctrl-C and
-        SIGTERM are noted in ``interrupts`` from the first step on."""
+        """:meth:`run` with a fixed-step method (:mod:`tramdyn.sim.integrate`); a results
+        stream it makes is appended to ``streams``; Ctrl-C and SIGTERM are noted in
+        ``interrupts`` from the first step on."""
+        run = self._fixed_arguments()
+        state, compile_time, setup_time = self._compile_and_start(
+            lambda probe: self._fixed_probe(run, probe), initial_state
+        )
+        meta = self._run_meta(compile_time, setup_time, run.dt,
+                              1.0 / (run.record_every * run.dt))
+        chunk_records = run.chunk // run.record_every + 1  # the most one chunk can record
+        # the window, the previous chunk (a re-check may rewind it), this chunk and the final
+        # record
+        stream, records = self._record_buffer(
+            out, window, run.record_every * run.dt, run.n_records, 2 * chunk_records + 1, meta,
+            streams, run.recorded_driver.size,
+        )
+        driver_state, stop_times = run.driver[8], run.driver[9]
+        wall_start = time.perf_counter()
+        interrupts.start()
+        t, steps_done, record_index, status, interrupted, run_end, n_rechecks = (
+            self._fixed_loop(run, state, records, progress, interrupts)
+        )
+        if status == 0 and not interrupted and record_index < run.n_records:
+            record_index, status = self._record_final_state(
+                records, record_index, t, state, run.bogie_authority, driver_state,
+                run.recorded_driver,
+            )
+        events = run.buffers.events() if run.edcs_on else []
+        failure = self._end_meta(meta, status, interrupted, t, wall_start, run.counters)
+        meta.update({
+            "n_steps": steps_done,
+            "n_rechecks": n_rechecks,
+            "n_accepted": steps_done,
+            "n_rejected": 0,
+            "min_step_s": run.dt,
+            "max_step_s": run.dt,
+        })
+        return self._finish_run(meta, events, run.buffers if run.edcs_on else None,
+                                run_end if failure is None else "failed", stream, records,
+                                record_index, stop_times, run.driver_on)
+
+    def _fixed_arguments(self) -> _FixedRun:
+        """The arrays of a fixed-step run, made before its first step."""
+        from tramdyn.drive.speed_profile import RECORDED
+
         dt = self.time_step
-        record_every = max(1, int(round(1.0 / (self.solver.output_rate * dt))))
         n_steps = int(round(self.duration / dt))
-        n_records = n_steps // record_every + 1
+        record_every = max(1, int(round(1.0 / (self.solver.output_rate * dt))))
         n_wheels = 2 * self.vehicle.n_axles
         n_bogies = len(self.vehicle.bogie_names)
-        k1, k2, k3, k4, stage, diagnostics = allocate(self.n_state, n_wheels)
         rosenbrock = self.solver.method in ROSENBROCK_METHODS
-        method = METHOD_ROSENBROCK if rosenbrock else METHOD_RK4
         blocks = allocate_blocks(
             self.jacobian_blocks() if rosenbrock else np.full((0, 1), -1),
             self.n_state, n_wheels, self.index_speed,
@@ -964,92 +1208,70 @@ class Simulation:
         a, c, m, stage_time, gamma = rosenbrock_tableau(
             self.solver.method if rosenbrock else "ros2"
         )
-        tableau = (a, c, m, stage_time, gamma, np.zeros((m.size, self.n_state)))
         refresh_every = max(1, int(round(self.solver.jacobian_interval / dt)))
+        # (made before the authorities are reset below: it copies them as they are)
         jacobian = self._jacobian_state(refresh_every, n_wheels)
-        counters = np.zeros(N_COUNTERS, dtype=np.int64)
         edcs_on = self.drive.mode == "edcs"
         buffers = self._edcs_buffers(dt, n_bogies, n_steps if edcs_on else 0)
-        edcs = (
-            buffers.params, buffers.state, buffers.ring, buffers.event_time, buffers.event_bogie,
-            buffers.event_kind, buffers.event_count, self._trailing_wheels(),
-            self._axle_bogie_index(), self.axle_authority,
-        )
-        bogie_authority = np.full(n_bogies, 1.0 if self.drive.motors else 0.0)
-        # every shaft starts as the EDCS buffers do (on), also on a second run of this object
-        # (the authorities are arguments of the right-hand side: the equilibrium reads them)
-        self.axle_authority[:] = bogie_authority[self._axle_bogie_index()]
-        from tramdyn.drive.speed_profile import RECORDED, driver_torque_command
-        from tramdyn.drive.torque_program import A_BASE
-
+        edcs = self._edcs_arguments(buffers)
+        bogie_authority = self._start_authorities()
         driver_on = self.drive.speed_profile is not None
-        params, limit_s, limit_v, stop_s, stop_dwell, driver_start = self._driver
-        driver_state = driver_start.copy()
-        stop_times = np.full((stop_s.size, 2), np.nan)
-        driver = (
-            driver_on, int(self.index_s), int(self.index_speed), params, limit_s, limit_v,
-            stop_s, stop_dwell, driver_state, stop_times, self.program_array, np.zeros(1),
-            6 * self.vehicle.n_bodies,
+        driver_start = self._driver[5]
+        driver = self._driver_arguments(driver_on, driver_start.copy(),
+                                        np.full((self._driver[3].size, 2), np.nan),
+                                        self.program_array)
+        self._hold_start_speed()
+        return _FixedRun(
+            dt=dt, n_steps=n_steps, record_every=record_every,
+            n_records=n_steps // record_every + 1,
+            chunk=max(1, int(round(self.solver.chunk / dt))),
+            method=METHOD_ROSENBROCK if rosenbrock else METHOD_RK4, rosenbrock=rosenbrock,
+            work=allocate(self.n_state, n_wheels), blocks=blocks,
+            tableau=(a, c, m, stage_time, gamma, np.zeros((m.size, self.n_state))),
+            refresh_every=refresh_every, jacobian=jacobian,
+            counters=np.zeros(N_COUNTERS, dtype=np.int64), edcs_on=edcs_on, buffers=buffers,
+            edcs=edcs, bogie_authority=bogie_authority, safety=self._safety_arguments(n_wheels),
+            driver_on=driver_on, driver=driver,
+            recorded_driver=np.array(RECORDED, dtype=np.int64),
         )
-        recorded_driver = np.array(RECORDED, dtype=np.int64)
-        if driver_on:  # start with the torque that holds the start speed
-            self.program_array[A_BASE] = driver_torque_command(0.0, self.speed, params,
-                                                               driver_start.copy())
-        safety = (
-            float(self.solver.yq_limit), float(self.solver.yq_distance), np.zeros(n_wheels),
-            int(self.index_speed),
-        )
-        # compile (or load from numba's cache) first, apart from everything that is timed
-        compile_start = time.perf_counter()
-        probe = self.initial_guess()
-        run_chunk(
-            method, 0.0, probe, dt, 1, 1, 0, 0, np.zeros(1), np.zeros((1, self.n_state)),
-            np.zeros((1, n_wheels, N_DIAG)), np.zeros((1, n_bogies)), self._args,
-            k1, k2, k3, k4, stage, diagnostics, False, edcs, self.wheel_speed,
-            self.torque_request, bogie_authority.copy(),
-            (safety[0], safety[1], np.zeros(n_wheels), safety[3]),
-            blocks, self._jacobian_state(refresh_every, n_wheels),
-            tableau, np.zeros(N_COUNTERS, dtype=np.int64),
-            (False, *driver[1:8], driver_state.copy(), stop_times.copy(),
-             self.program_array.copy(), np.zeros(1), driver[12]),
-            np.zeros((1, recorded_driver.size)), recorded_driver,
-        )
-        self.evaluate(probe)
-        compile_time = time.perf_counter() - compile_start
-        setup_start = time.perf_counter()
-        state = self.equilibrium() if initial_state is None else np.array(initial_state, float)
-        setup_time = time.perf_counter() - setup_start
-        chunk = max(1, int(round(self.solver.chunk / dt)))
-        chunk_records = chunk // record_every + 1  # the most one chunk can record
-        meta = {
-            "scenario": self.scenario,
-            "config": self.config,
-            "status": "running",
-            "wall_time_s": 0.0,
-            "compile_time_s": compile_time,
-            "setup_time_s": setup_time,
-            "n_steps": 0,
-            "time_step_s": dt,
-            "integrator": INTEGRATOR_TEXT[self.solver.method],
-            "output_rate_hz": 1.0 / (record_every * dt),
-            "speed": self.speed,
-        }
-        stream = None
-        if out is None:
-            rows = n_records
-        else:
-            from tramdyn.sim.results import ResultsStream
 
-            # the window, the previous chunk (a re-check may rewind it), this chunk and the
-            # final record; never more than the whole run
-            window_records = max(1, int(round(window / (record_every * dt))))
-            rows = min(n_records, window_records + 2 * chunk_records + 1)
-            stream = ResultsStream(out, self, meta, driver_on)
-            streams.append(stream)
-        records = RecordBuffer(
-            rows, self.n_state, n_wheels, N_DIAG, n_bogies, recorded_driver.size,
-            sink=None if stream is None else stream.append,
+    def _fixed_probe(self, run: _FixedRun, probe: np.ndarray) -> None:
+        """One step from ``probe`` into scratch records, to compile the kernel: what a run
+        mutates is copied (the work arrays, Jacobian blocks and EDCS buffers are the run's:
+        the run overwrites them before it reads them)."""
+        n_wheels = 2 * self.vehicle.n_axles
+        safety = run.safety
+        run_chunk(
+            run.method, 0.0, probe, run.dt, 1, 1, 0, 0, np.zeros(1), np.zeros((1, self.n_state)),
+            np.zeros((1, n_wheels, N_DIAG)), np.zeros((1, len(self.vehicle.bogie_names))),
+            self._args, *run.work, False, run.edcs, self.wheel_speed, self.torque_request,
+            run.bogie_authority.copy(), (safety[0], safety[1], np.zeros(n_wheels), safety[3]),
+            run.blocks, self._jacobian_state(run.refresh_every, n_wheels), run.tableau,
+            np.zeros(N_COUNTERS, dtype=np.int64),
+            self._driver_arguments(False, run.driver[8].copy(), run.driver[9].copy(),
+                                   self.program_array.copy()),
+            np.zeros((1, run.recorded_driver.size)), run.recorded_driver,
         )
+
+    def _fixed_chunk(self, run: _FixedRun, t: float, state: np.ndarray, todo: int,
+                     steps_done: int, records: RecordBuffer, record_index: int,
+                     jacobian: tuple):
+        """``todo`` steps from ``t``, recorded from record ``record_index`` on; returns (t,
+        steps done, next record index, status)."""
+        t, steps_done, row, status = run_chunk(
+            run.method, t, state, run.dt, todo, run.record_every, steps_done,
+            records.row(record_index), records.time, records.state, records.diag,
+            records.authority, self._args, *run.work, run.edcs_on, run.edcs, self.wheel_speed,
+            self.torque_request, run.bogie_authority, run.safety, run.blocks, jacobian,
+            run.tableau, run.counters, run.driver, records.driver, run.recorded_driver,
+        )
+        return t, steps_done, records.base + row, status
+
+    def _fixed_loop(self, run: _FixedRun, state: np.ndarray, records: RecordBuffer,
+                    progress, interrupts):
+        """The chunks of a fixed-step run, from t = 0 to the duration, a failure, an interrupt
+        or the route's end; returns (t, steps done, next record index, status, interrupted,
+        run end, re-checks)."""
         t = 0.0
         steps_done = 0
         record_index = 0  # numbered over the run; its row in the buffers: records.row(index)
@@ -1062,23 +1284,24 @@ class Simulation:
         # integrator's state at the start of the chunk before is restored and those steps are
         # integrated again with W renewed at every step (the method's L-stability then holds),
         # up to a chunk past the failure. Only a failure inside such a re-check is reported.
-        mutable = [state, bogie_authority, safety[2], driver_state, stop_times,
+        driver = run.driver
+        mutable = [state, run.bogie_authority, run.safety[2], driver[8], driver[9],
                    self.program_array, driver[11]]
-        mutable += [item for item in edcs if isinstance(item, np.ndarray)]
+        mutable += [item for item in run.edcs if isinstance(item, np.ndarray)]
         checkpoints: list[tuple] = []
+        jacobian = run.jacobian
         every_step = (1,) + tuple(jacobian[1:])  # the same arrays, W renewed at every step
         recheck_until = -1
         n_rechecks = 0
-        wall_start = time.perf_counter()
         interrupted = False
         run_end = "duration"
-        interrupts.start()
+        chunk, n_steps = run.chunk, run.n_steps
         while steps_done < n_steps:
             if interrupts.requested:  # Ctrl-C or SIGTERM during the chunk before
                 interrupted = True
                 break
             rechecking = steps_done < recheck_until
-            if rosenbrock and not rechecking:
+            if run.rosenbrock and not rechecking:
                 checkpoints = [
                     *checkpoints[-1:],
                     (t, steps_done, record_index, [item.copy() for item in mutable]),
@@ -1093,23 +1316,18 @@ class Simulation:
                 settled = checkpoints[0][2] if checkpoints else record_index
                 # (the kernel records at most one sample per record_every steps, and never
                 # more than the run's n_records)
-                needed = min(todo // record_every + 1, n_records - record_index)
+                needed = min(todo // run.record_every + 1, run.n_records - record_index)
                 records.reserve(record_index, settled, needed)
-                t, steps_done, row, status = run_chunk(
-                    method, t, state, dt, todo, record_every, steps_done,
-                    records.row(record_index), records.time, records.state, records.diag,
-                    records.authority, self._args, k1, k2, k3, k4, stage, diagnostics, edcs_on,
-                    edcs, self.wheel_speed, self.torque_request, bogie_authority, safety,
-                    blocks, every_step if rechecking else jacobian, tableau, counters, driver,
-                    records.driver, recorded_driver,
+                t, steps_done, record_index, status = self._fixed_chunk(
+                    run, t, state, todo, steps_done, records, record_index,
+                    every_step if rechecking else jacobian,
                 )
-                record_index = records.base + row
                 if progress is not None:
                     progress(t, self.duration)
             except KeyboardInterrupt:  # off the main thread, where signals are not noted
                 interrupted = True
                 break
-            if status != 0 and rosenbrock and not rechecking and checkpoints:
+            if status != 0 and run.rosenbrock and not rechecking and checkpoints:
                 failed_at = steps_done
                 t, steps_done, record_index, saved = checkpoints[0]
                 for item, copy in zip(mutable, saved, strict=True):
@@ -1122,42 +1340,12 @@ class Simulation:
                 continue
             if status != 0:
                 break
-            if (self.end_position is not None
-                    and state[self.index_s] + self.front_axle_x >= self.end_position):
+            if self._past_route_end(state):
                 run_end = "route end"
                 break
             if rechecking and steps_done >= recheck_until:
                 jacobian[1][0] = jacobian[0]  # back to the usual interval from a fresh W
-        if status == 0 and not interrupted and record_index < n_records:
-            # the final state
-            _, diag, status = self.evaluate(state, t)
-            records.reserve(record_index, record_index, 1)
-            row = records.row(record_index)
-            records.time[row] = t
-            records.state[row] = state
-            records.diag[row] = diag
-            records.authority[row] = bogie_authority
-            records.driver[row] = driver_state[recorded_driver]
-            record_index += 1
-        events = buffers.events() if edcs_on else []
-        wall_time = time.perf_counter() - wall_start
-        failure = "interrupted" if interrupted else STATUS_TEXT.get(status)
-        meta.update({
-            "status": "ok" if failure is None else f"failed: {failure} at t = {t:.3f} s",
-            "wall_time_s": wall_time,
-            "n_steps": steps_done,
-            "n_rhs": int(counters[C_RHS]),
-            "n_jacobians": int(counters[C_JACOBIANS]),
-            "n_singular_blocks": int(counters[C_FACTOR_FAILURES]),
-            "n_rechecks": n_rechecks,
-            "n_accepted": steps_done,
-            "n_rejected": 0,
-            "min_step_s": dt,
-            "max_step_s": dt,
-        })
-        return self._finish_run(meta, events, buffers if edcs_on else None,
-                                run_end if failure is None else "failed", stream, records,
-                                record_index, stop_times, driver_on)
+        return t, steps_done, record_index, status, interrupted, run_end, n_rechecks
 
     def edcs_sample_time(self) -> float:
         """The period [s] the EDCS logic runs at (the fixed step, or ``edcs.sample_time``)."""
@@ -1260,22 +1448,48 @@ class Simulation:
         time_stops = np.unique(np.concatenate(times)) if times else np.zeros(0)
         return position_stops, time_stops[time_stops > 0.0]
 
+    # -- the error-controlled engine -------------------------------------------------------------
     def _run_adaptive(self, progress, initial_state, out, window, streams: list, interrupts):
         """:meth:`_run` with the error-controlled method (:mod:`tramdyn.sim.adaptive`)."""
-        from tramdyn.drive.speed_profile import RECORDED, driver_torque_command
-        from tramdyn.drive.torque_program import A_BASE
+        run = self._adaptive_arguments()
+        state, compile_time, setup_time = self._compile_and_start(
+            lambda probe: self._adaptive_probe(run, probe), initial_state
+        )
+        parts = self._adaptive_parts(run, run.driver_on)
+        self._hold_start_speed()
+        meta = self._run_meta(compile_time, setup_time, 0.0, self.solver.output_rate)
+        # the window, this chunk and the final record (no re-check rewinds an error-controlled
+        # run)
+        stream, records = self._record_buffer(
+            out, window, run.interval, run.n_records, run.chunk_records + 1, meta, streams,
+            run.recorded_driver.size,
+        )
+        self._step_log_count[0] = 0
+        counters = np.zeros(N_COUNTERS, dtype=np.int64)
+        wall_start = time.perf_counter()
+        interrupts.start()
+        t, record_index, status, interrupted, run_end = self._adaptive_loop(
+            run, parts, counters, state, records, progress, interrupts
+        )
+        driver_state, stop_times = parts.driver[8], parts.driver[9]
+        if status == 0 and not interrupted and record_index < run.n_records:
+            record_index, status = self._record_final_state(
+                records, record_index, t, state, run.bogie_authority, driver_state,
+                run.recorded_driver,
+            )
+        events = parts.buffers.events() if run.edcs_on else []
+        failure = self._end_meta(meta, status, interrupted, t, wall_start, counters)
+        self._adaptive_end_meta(meta, run, counters, parts.control, t)
+        return self._finish_run(meta, events, parts.buffers if run.edcs_on else None,
+                                run_end if failure is None else "failed", stream, records,
+                                record_index, stop_times, run.driver_on)
+
+    def _adaptive_arguments(self) -> _AdaptiveRun:
+        """The arrays of an error-controlled run that no step mutates, made before the first."""
+        from tramdyn.drive.speed_profile import RECORDED
         from tramdyn.sim.adaptive import (
-            A_DRIVER_NEXT,
-            A_EDCS_STOP,
-            A_HELD_TIME,
-            A_MAX_STEP,
-            A_MIN_FREE_STEP,
-            A_MIN_STEP,
-            A_STEP,
             CONTROLLER,
             CONTROLLER_SLOTS,
-            N_CONTROL,
-            N_LOG,
             N_SETTINGS,
             P_DRIVER_TIME,
             P_JACOBIAN_INTERVAL,
@@ -1284,13 +1498,11 @@ class Simulation:
             P_RECORD_INTERVAL,
             P_SAMPLE_TIME,
             embedded_tableau,
-            run_adaptive,
         )
 
         solver = self.solver
         n = self.n_state
         n_wheels = 2 * self.vehicle.n_axles
-        n_bogies = len(self.vehicle.bogie_names)
         interval = 1.0 / solver.output_rate
         n_records = int(np.floor(self.duration / interval + 1e-9)) + 1
         if (n_records - 1) * interval < self.duration - 1e-9:
@@ -1310,8 +1522,6 @@ class Simulation:
             if key in CONTROLLER_SLOTS:
                 settings[CONTROLLER_SLOTS[key]] = value
         a, c, m, e, stage_time, gamma, order = embedded_tableau(solver.method.split("-")[0])
-        tableau = (a, c, m, e, stage_time, gamma, float(order), np.zeros((m.size, n)))
-        tolerance = self.tolerance_arrays()
         position_stops, time_stops = self.discontinuities()
         blocks = allocate_blocks(
             self.jacobian_blocks(), n, n_wheels, self.index_speed,
@@ -1320,151 +1530,129 @@ class Simulation:
             6 * self.vehicle.n_bodies + 6 * np.arange(self.vehicle.n_bodies),
             gauss_jordan=True,
         )
-        edcs_on = self.drive.mode == "edcs"
-        bogie_authority = np.full(n_bogies, 1.0 if self.drive.motors else 0.0)
-        # every shaft starts as the EDCS buffers do (on), also on a second run of this object
-        self.axle_authority[:] = bogie_authority[self._axle_bogie_index()]
-        params, limit_s, limit_v, stop_s, stop_dwell, driver_start = self._driver
-        recorded_driver = np.array(RECORDED, dtype=np.int64)
-        # the EDCS runs once per sample: that many updates bound its events
-        n_samples = int(np.ceil(self.duration / sample_time)) + 1
-
-        def fresh(t_end: float, on: bool):
-            """Everything one run mutates, from t = 0 (the compile probe uses its own)."""
-            buffers = self._edcs_buffers(sample_time, n_bogies, n_samples if edcs_on else 0)
-            edcs = (
-                buffers.params, buffers.state, buffers.ring, buffers.event_time,
-                buffers.event_bogie, buffers.event_kind, buffers.event_count,
-                self._trailing_wheels(), self._axle_bogie_index(), self.axle_authority,
-            )
-            samples_per_step = int(np.ceil(solver.max_step / sample_time)) + 2
-            sampling = (
-                sample_time, np.zeros(1, dtype=np.int64), np.zeros(n_wheels),
-                np.zeros(n_wheels), np.zeros(n_wheels), np.zeros(n_wheels),
-                np.zeros_like(buffers.state), np.zeros((n_bogies, 2 * samples_per_step)),
-                np.zeros(3, dtype=np.int64),
-            )
-            control = np.zeros(N_CONTROL)
-            control[A_STEP] = min(self.time_step, solver.max_step)
-            control[A_MIN_STEP] = control[A_MIN_FREE_STEP] = np.inf
-            control[A_MAX_STEP] = 0.0
-            control[A_EDCS_STOP] = -1.0
-            control[A_DRIVER_NEXT] = 0.0
-            control[A_HELD_TIME] = 0.0
-            work = (
-                np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
-                np.zeros((n_wheels, N_DIAG)), np.zeros((n_wheels, N_DIAG)),
-                np.zeros((n_wheels, N_DIAG)), np.zeros(n_wheels), np.zeros(n_wheels),
-            )
-            stops = (
-                position_stops, np.zeros(1, dtype=np.int64), time_stops,
-                np.zeros(1, dtype=np.int64), int(self.index_s), int(self.index_speed),
-            )
-            jacobian = self._jacobian_state(1, n_wheels)[2:]
-            safety = (
-                float(solver.yq_limit), float(solver.yq_distance), np.zeros(n_wheels),
-                int(self.index_speed),
-            )
-            driver = (
-                on, int(self.index_s), int(self.index_speed), params, limit_s, limit_v,
-                stop_s, stop_dwell, driver_start.copy(), np.full((stop_s.size, 2), np.nan),
-                self.program_array if on else self.program_array.copy(), np.zeros(1),
-                6 * self.vehicle.n_bodies,
-            )
-            return buffers, edcs, sampling, control, work, stops, jacobian, safety, driver
-
-        def call(t, t_end, final, state, record_index, record_base, records, parts, counters):
-            _, edcs, sampling, control, work, stops, jacobian, safety, driver = parts
-            return run_adaptive(
-                t, t_end, final, state, record_index, record_base, n_records, *records,
-                recorded_driver, self._args, work, edcs_on, edcs, self.wheel_speed,
-                self.torque_request, bogie_authority, sampling, safety, blocks, jacobian,
-                tableau, tolerance, stops, control, settings, counters, self.step_log,
-                self._step_log_count, driver,
-            )
-
-        # compile (or load from numba's cache) first, apart from everything that is timed
-        compile_start = time.perf_counter()
-        probe = self.initial_guess()
-        saved_authority = (self.axle_authority.copy(), bogie_authority.copy())
-        if self.step_log is None or self.step_log.shape[1] != N_LOG:
-            self.step_log = np.zeros((0, N_LOG))
-        self._step_log_count = np.zeros(1, dtype=np.int64)
-        call(
-            0.0, 1e-6, True, probe, 0, 0,
-            (np.zeros(1), np.zeros((1, n)), np.zeros((1, n_wheels, N_DIAG)),
-             np.zeros((1, n_bogies)), np.zeros((1, recorded_driver.size))),
-            fresh(1e-6, False), np.zeros(N_COUNTERS, dtype=np.int64),
-        )
-        self.axle_authority[...] = saved_authority[0]
-        bogie_authority[...] = saved_authority[1]
-        self.evaluate(probe)
-        compile_time = time.perf_counter() - compile_start
-        setup_start = time.perf_counter()
-        state = self.equilibrium() if initial_state is None else np.array(initial_state, float)
-        setup_time = time.perf_counter() - setup_start
-        parts = fresh(self.duration, driver_on)
-        buffers, control, driver = parts[0], parts[3], parts[8]
-        driver_state, stop_times = driver[8], driver[9]
-        if driver_on:  # start with the torque that holds the start speed
-            self.program_array[A_BASE] = driver_torque_command(0.0, self.speed, params,
-                                                               driver_start.copy())
-        meta = {
-            "scenario": self.scenario,
-            "config": self.config,
-            "status": "running",
-            "wall_time_s": 0.0,
-            "compile_time_s": compile_time,
-            "setup_time_s": setup_time,
-            "n_steps": 0,
-            "time_step_s": 0.0,
-            "integrator": INTEGRATOR_TEXT[solver.method],
-            "output_rate_hz": solver.output_rate,
-            "speed": self.speed,
-        }
         # the most records one call can make: those up to a step (or a driver sample) past
         # the chunk's end, and the final state
         reach = solver.chunk + max(solver.max_step, driver_time if driver_on else 0.0)
-        chunk_records = int(np.ceil(reach / interval)) + 2
-        stream = None
-        if out is None:
-            rows = n_records
-        else:
-            from tramdyn.sim.results import ResultsStream
-
-            # the window, this chunk and the final record; never more than the whole run (no
-            # re-check rewinds an error-controlled run)
-            window_records = max(1, int(round(window / interval)))
-            rows = min(n_records, window_records + chunk_records + 1)
-            stream = ResultsStream(out, self, meta, driver_on)
-            streams.append(stream)
-        records = RecordBuffer(
-            rows, n, n_wheels, N_DIAG, n_bogies, recorded_driver.size,
-            sink=None if stream is None else stream.append,
+        return _AdaptiveRun(
+            interval=interval, n_records=n_records,
+            chunk_records=int(np.ceil(reach / interval)) + 2, sample_time=sample_time,
+            driver_on=driver_on, driver_time=driver_time, settings=settings,
+            tableau=(a, c, m, e, stage_time, gamma, float(order), np.zeros((m.size, n))),
+            tolerance=self.tolerance_arrays(), position_stops=position_stops,
+            time_stops=time_stops, blocks=blocks, edcs_on=self.drive.mode == "edcs",
+            bogie_authority=self._start_authorities(),
+            recorded_driver=np.array(RECORDED, dtype=np.int64),
+            # the EDCS runs once per sample: that many updates bound its events
+            n_samples=int(np.ceil(self.duration / sample_time)) + 1,
         )
-        self._step_log_count[0] = 0
-        counters = np.zeros(N_COUNTERS, dtype=np.int64)
+
+    def _adaptive_parts(self, run: _AdaptiveRun, on: bool) -> _AdaptiveParts:
+        """Everything one error-controlled run mutates, from t = 0 (the compile probe has its
+        own; ``on``: with the speed-profile driver)."""
+        from tramdyn.sim import adaptive
+
+        n, n_wheels = self.n_state, 2 * self.vehicle.n_axles
+        n_bogies = len(self.vehicle.bogie_names)
+        solver, sample_time = self.solver, run.sample_time
+        buffers = self._edcs_buffers(sample_time, n_bogies, run.n_samples if run.edcs_on else 0)
+        samples_per_step = int(np.ceil(solver.max_step / sample_time)) + 2
+        sampling = (
+            sample_time, np.zeros(1, dtype=np.int64), np.zeros(n_wheels),
+            np.zeros(n_wheels), np.zeros(n_wheels), np.zeros(n_wheels),
+            np.zeros_like(buffers.state), np.zeros((n_bogies, 2 * samples_per_step)),
+            np.zeros(3, dtype=np.int64),
+        )
+        control = np.zeros(adaptive.N_CONTROL)
+        control[adaptive.A_STEP] = min(self.time_step, solver.max_step)
+        control[adaptive.A_MIN_STEP] = control[adaptive.A_MIN_FREE_STEP] = np.inf
+        control[adaptive.A_MAX_STEP] = 0.0
+        control[adaptive.A_EDCS_STOP] = -1.0
+        control[adaptive.A_DRIVER_NEXT] = 0.0
+        control[adaptive.A_HELD_TIME] = 0.0
+        work = (
+            np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
+            np.zeros((n_wheels, N_DIAG)), np.zeros((n_wheels, N_DIAG)),
+            np.zeros((n_wheels, N_DIAG)), np.zeros(n_wheels), np.zeros(n_wheels),
+        )
+        stops = (
+            run.position_stops, np.zeros(1, dtype=np.int64), run.time_stops,
+            np.zeros(1, dtype=np.int64), int(self.index_s), int(self.index_speed),
+        )
+        driver_start, stop_s = self._driver[5], self._driver[3]
+        return _AdaptiveParts(
+            buffers=buffers, edcs=self._edcs_arguments(buffers), sampling=sampling,
+            control=control, work=work, stops=stops,
+            jacobian=self._jacobian_state(1, n_wheels)[2:],
+            safety=self._safety_arguments(n_wheels),
+            driver=self._driver_arguments(
+                on, driver_start.copy(), np.full((stop_s.size, 2), np.nan),
+                self.program_array if on else self.program_array.copy(),
+            ),
+        )
+
+    def _adaptive_call(self, run: _AdaptiveRun, t: float, t_end: float, final: bool,
+                       state: np.ndarray, record_index: int, record_base: int, records: tuple,
+                       parts: _AdaptiveParts, counters: np.ndarray):
+        """Error-controlled steps from ``t`` to ``t_end`` (``final``: the run's end, a stop),
+        recorded into ``records`` (times, states, diagnostics, authorities, driver states)
+        from record ``record_index`` on; returns (t, next record index, status)."""
+        from tramdyn.sim.adaptive import run_adaptive
+
+        return run_adaptive(
+            t, t_end, final, state, record_index, record_base, run.n_records, *records,
+            run.recorded_driver, self._args, parts.work, run.edcs_on, parts.edcs,
+            self.wheel_speed, self.torque_request, run.bogie_authority, parts.sampling,
+            parts.safety, run.blocks, parts.jacobian, run.tableau, run.tolerance, parts.stops,
+            parts.control, run.settings, counters, self.step_log, self._step_log_count,
+            parts.driver,
+        )
+
+    def _adaptive_probe(self, run: _AdaptiveRun, probe: np.ndarray) -> None:
+        """A microsecond from ``probe`` into scratch records and parts, to compile the kernel;
+        the authorities are put back, the step log made ready for the run."""
+        from tramdyn.sim.adaptive import N_LOG
+
+        n = self.n_state
+        n_wheels = 2 * self.vehicle.n_axles
+        saved_authority = (self.axle_authority.copy(), run.bogie_authority.copy())
+        if self.step_log is None or self.step_log.shape[1] != N_LOG:
+            self.step_log = np.zeros((0, N_LOG))
+        self._step_log_count = np.zeros(1, dtype=np.int64)
+        self._adaptive_call(
+            run, 0.0, 1e-6, True, probe, 0, 0,
+            (np.zeros(1), np.zeros((1, n)), np.zeros((1, n_wheels, N_DIAG)),
+             np.zeros((1, len(self.vehicle.bogie_names))),
+             np.zeros((1, run.recorded_driver.size))),
+            self._adaptive_parts(run, False), np.zeros(N_COUNTERS, dtype=np.int64),
+        )
+        self.axle_authority[...] = saved_authority[0]
+        run.bogie_authority[...] = saved_authority[1]
+
+    def _adaptive_loop(self, run: _AdaptiveRun, parts: _AdaptiveParts, counters: np.ndarray,
+                       state: np.ndarray, records: RecordBuffer, progress, interrupts):
+        """The chunks of an error-controlled run, from t = 0 to the duration, a failure, an
+        interrupt or the route's end; returns (t, next record index, status, interrupted,
+        run end)."""
+        chunk = self.solver.chunk
         t = 0.0
         record_index = 0  # numbered over the run; its row in the buffers: records.row(index)
         status = 0
         interrupted = False
         run_end = "duration"
-        wall_start = time.perf_counter()
-        interrupts.start()
         while t < self.duration - 1e-12:
             if interrupts.requested:  # Ctrl-C or SIGTERM during the chunk before
                 interrupted = True
                 break
             # chunk ends are not stops (the steps run past them) except the last, the duration
-            t_end = min(self.duration, t + solver.chunk)
-            final = self.duration - t_end < 0.5 * solver.chunk
+            t_end = min(self.duration, t + chunk)
+            final = self.duration - t_end < 0.5 * chunk
             if final:
                 t_end = self.duration
             try:
                 records.reserve(record_index, record_index,
-                                min(chunk_records, n_records - record_index))
-                t, record_index, status = call(
-                    t, t_end, final, state, record_index, records.base,
+                                min(run.chunk_records, run.n_records - record_index))
+                t, record_index, status = self._adaptive_call(
+                    run, t, t_end, final, state, record_index, records.base,
                     (records.time, records.state, records.diag, records.authority,
                      records.driver),
                     parts, counters,
@@ -1476,36 +1664,24 @@ class Simulation:
                 break
             if status != 0:
                 break
-            if (self.end_position is not None
-                    and state[self.index_s] + self.front_axle_x >= self.end_position):
+            if self._past_route_end(state):
                 run_end = "route end"
                 break
-        if status == 0 and not interrupted and record_index < n_records:
-            # the final state, after the last record instant
-            _, diag, status = self.evaluate(state, t)
-            records.reserve(record_index, record_index, 1)
-            row = records.row(record_index)
-            records.time[row] = t
-            records.state[row] = state
-            records.diag[row] = diag
-            records.authority[row] = bogie_authority
-            records.driver[row] = driver_state[recorded_driver]
-            record_index += 1
-        events = buffers.events() if edcs_on else []
-        wall_time = time.perf_counter() - wall_start
-        failure = "interrupted" if interrupted else STATUS_TEXT.get(status)
+        return t, record_index, status, interrupted, run_end
+
+    def _adaptive_end_meta(self, meta: dict, run: _AdaptiveRun, counters: np.ndarray,
+                           control: np.ndarray, t: float) -> None:
+        """Puts the error-controlled run's step counts and settings into ``meta``."""
+        from tramdyn.sim.adaptive import A_HELD_TIME, A_MAX_STEP, A_MIN_FREE_STEP, A_MIN_STEP
+
+        solver = self.solver
         accepted = int(counters[C_ACCEPTED])
         moving_time = t - float(control[A_HELD_TIME])
         meta.update({
-            "status": "ok" if failure is None else f"failed: {failure} at t = {t:.3f} s",
-            "wall_time_s": wall_time,
             "n_steps": accepted,
             # the mean accepted step (the attribute's meaning for the fixed-step methods),
             # over the time not held standing at stops
             "time_step_s": moving_time / accepted if accepted else 0.0,
-            "n_rhs": int(counters[C_RHS]),
-            "n_jacobians": int(counters[C_JACOBIANS]),
-            "n_singular_blocks": int(counters[C_FACTOR_FAILURES]),
             "n_rechecks": 0,
             "n_accepted": accepted,
             "n_rejected": int(counters[C_REJECTED]),
@@ -1525,13 +1701,10 @@ class Simulation:
             "atol_axle_vertical_velocities": solver.axle_vertical_velocity_tolerance,
             "atol_axle_roll_velocities": solver.axle_roll_velocity_tolerance,
             "max_step_setting_s": solver.max_step,
-            "edcs_sample_time_s": sample_time,
+            "edcs_sample_time_s": run.sample_time,
         })
-        if driver_on:
-            meta["driver_sample_time_s"] = driver_time
-        return self._finish_run(meta, events, buffers if edcs_on else None,
-                                run_end if failure is None else "failed", stream, records,
-                                record_index, stop_times, driver_on)
+        if run.driver_on:
+            meta["driver_sample_time_s"] = run.driver_time
 
     def _jacobian_state(self, refresh_every: int, n_wheels: int) -> tuple:
         """(steps between updates, steps since the last, authority per axle and saturated
