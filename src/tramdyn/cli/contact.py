@@ -9,18 +9,27 @@ import typer
 
 from tramdyn.cli._app import app
 from tramdyn.cli._common import console
-from tramdyn.cli.geometry import RAIL_OPTION, WHEEL_OPTION, build_geometry
+from tramdyn.cli.geometry import (
+    FLANGE_BACK_OPTION,
+    GAUGE_HEIGHT_OPTION,
+    GAUGE_OPTION,
+    INCLINATION_OPTION,
+    RADIUS_OPTION,
+    RAIL_OPTION,
+    WHEEL_OPTION,
+    build_geometry,
+)
 
 
 @app.command("contact-case")
 def contact_case_command(
     wheel: str = WHEEL_OPTION,
     rail: str = RAIL_OPTION,
-    inclination: float = typer.Option(0.025, help="Rail inclination as a tangent (1:40 = 0.025)."),
-    gauge: float = typer.Option(1.435, help="Track gauge [m]."),
-    gauge_height: float = typer.Option(0.014, help="Gauge measuring height below rail top [m]."),
-    flange_back: float = typer.Option(1.360, help="Flange-back (back-to-back) distance [m]."),
-    radius: float = typer.Option(0.46, help="Nominal rolling radius [m]."),
+    inclination: float = INCLINATION_OPTION,
+    gauge: float = GAUGE_OPTION,
+    gauge_height: float = GAUGE_HEIGHT_OPTION,
+    flange_back: float = FLANGE_BACK_OPTION,
+    radius: float = RADIUS_OPTION,
     ymax: float = typer.Option(0.012, help="Lateral range of the geometry tables [m]."),
     y: float = typer.Option(..., "--y", help="Wheelset lateral shift [m] (+ left)."),
     yaw: float = typer.Option(..., "--yaw", help="Wheelset yaw [rad] (+ nose to the left)."),

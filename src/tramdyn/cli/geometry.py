@@ -14,6 +14,12 @@ from tramdyn.errors import InputError
 
 WHEEL_OPTION = typer.Option(..., "--wheel", help="Built-in wheel profile name or a file.")
 RAIL_OPTION = typer.Option(..., "--rail", help="Built-in rail profile name or a file.")
+# the wheelset and track of a geometry (contact-geometry and contact-case)
+INCLINATION_OPTION = typer.Option(0.025, help="Rail inclination as a tangent (1:40 = 0.025).")
+GAUGE_OPTION = typer.Option(1.435, help="Track gauge [m].")
+GAUGE_HEIGHT_OPTION = typer.Option(0.014, help="Gauge measuring height below rail top [m].")
+FLANGE_BACK_OPTION = typer.Option(1.360, help="Flange-back (back-to-back) distance [m].")
+RADIUS_OPTION = typer.Option(0.46, help="Nominal rolling radius [m].")
 
 
 def build_geometry(
@@ -86,11 +92,11 @@ def geometry_report(geometry, ymax: float, dy: float, amplitude: float) -> dict:
 def contact_geometry(
     wheel: str = WHEEL_OPTION,
     rail: str = RAIL_OPTION,
-    inclination: float = typer.Option(0.025, help="Rail inclination as a tangent (1:40 = 0.025)."),
-    gauge: float = typer.Option(1.435, help="Track gauge [m]."),
-    gauge_height: float = typer.Option(0.014, help="Gauge measuring height below rail top [m]."),
-    flange_back: float = typer.Option(1.360, help="Flange-back (back-to-back) distance [m]."),
-    radius: float = typer.Option(0.46, help="Nominal rolling radius [m]."),
+    inclination: float = INCLINATION_OPTION,
+    gauge: float = GAUGE_OPTION,
+    gauge_height: float = GAUGE_HEIGHT_OPTION,
+    flange_back: float = FLANGE_BACK_OPTION,
+    radius: float = RADIUS_OPTION,
     ymax: float = typer.Option(0.012, help="Largest wheelset lateral displacement [m]."),
     dy: float = typer.Option(0.0005, help="Step of the reported lateral displacements [m]."),
     amplitude: float = typer.Option(0.003, help="Amplitude of the equivalent conicity [m]."),
