@@ -492,6 +492,79 @@ def _finite(value: float) -> float | None:
     return None if value is None or not math.isfinite(value) else float(value)
 
 
+def _steady_summary(d: dict, values: dict, notes: dict) -> list[dict]:
+    """The steady-curving sweep (Fig. 5) into ``values`` and ``notes``: forces and powers per
+    radius and mode, the crossover radii; returns its check (none without the sweep's runs)."""
+    checks: list[dict] = []
+    sweep = [r for r in STEADY_RADII if all(steady_run_name(m, r) in d for m in MODES)]
+    if sweep:
+        values["steady.radius_m"] = list(sweep)
+        for mode in MODES:
+            pairs = [steady_state(d[steady_run_name(mode, r)]) for r in sweep]
+            values[f"steady.front_outer_lateral_force_{mode}_N"] = [p[0] for p in pairs]
+            values[f"steady.frictional_power_{mode}_W"] = [p[1] for p in pairs]
+        curves = {
+            "steady.force_crossover_radius_m": (
+                np.abs(values["steady.front_outer_lateral_force_solid_N"]),
+                np.abs(values["steady.front_outer_lateral_force_irw_N"]),
+            ),
+            "steady.power_crossover_radius_m": (
+                np.asarray(values["steady.frictional_power_solid_W"]),
+                np.asarray(values["steady.frictional_power_irw_W"]),
+            ),
+        }
+        for key, (solid, irw) in curves.items():
+            crossing = crossover_radius(sweep, solid, irw)
+            note = _crossover_note(sweep, solid, irw, crossing)
+            if note:
+                notes[key] = note
+            values[key] = _finite(crossing)
+        solid_force, irw_force = curves["steady.force_crossover_radius_m"]
+        small = [k for k, r in enumerate(sweep) if r <= FORCE_CHECK_RADIUS]
+        checks.append(
+            {
+                "name": f"Fig. 5: solid > IRW front-outer abs(Fy) at every R <= "
+                f"{FORCE_CHECK_RADIUS:.0f} m",
+                "value": None,
+                "limit": None,
+                "paper": None,
+                "passed": bool(small) and bool(np.all(solid_force[small] > irw_force[small])),
+            }
+        )
+    return checks
+
+
+def _summary_meta(d: dict, ensembles: dict, seeds: list[int]) -> dict:
+    """The summary's ``meta``: status, vehicle, load and wall time of every run (each seed of
+    an ensemble), the ensemble and the steady-curving settings."""
+    run_attrs = {name: data for name, data in d.items() if name not in ensembles}
+    for name, runs in ensembles.items():
+        run_attrs.update({f"{name}-seed{seed}": data for seed, data in runs.items()})
+    return {
+        "runs": {
+            name: {
+                "status": str(data.attrs.get("status")),
+                "vehicle": str(data.attrs.get("vehicle")),
+                "load": str(data.attrs.get("load")),
+                "wall_time_s": float(data.attrs.get("wall_time_s", math.nan)),
+            }
+            for name, data in sorted(run_attrs.items())
+        },
+        "ensemble": {
+            "seeds": seeds,
+            "figure_seed": seeds[0] if seeds else None,
+            "runs": sorted(ensembles),
+            "smooth_track_runs": sorted(name for name in d if name not in ensembles),
+            "bootstrap": dict(ensemble.BOOTSTRAP),
+        },
+        "steady": {
+            "lateral_acceleration_m_s2": STEADY_ACCELERATION,
+            "duration_s": STEADY_DURATION,
+            "mean_over_last_s": STEADY_WINDOW,
+        },
+    }
+
+
 def build_summary(
     datasets: dict, ensembles: dict | None = None, seeds: Sequence[int] | None = None
 ) -> dict:
@@ -567,71 +640,12 @@ def build_summary(
             check["seeds"] = list(statistic.seeds)
         checks.append(check)
 
-    sweep = [r for r in STEADY_RADII if all(steady_run_name(m, r) in d for m in MODES)]
-    if sweep:
-        values["steady.radius_m"] = list(sweep)
-        for mode in MODES:
-            pairs = [steady_state(d[steady_run_name(mode, r)]) for r in sweep]
-            values[f"steady.front_outer_lateral_force_{mode}_N"] = [p[0] for p in pairs]
-            values[f"steady.frictional_power_{mode}_W"] = [p[1] for p in pairs]
-        curves = {
-            "steady.force_crossover_radius_m": (
-                np.abs(values["steady.front_outer_lateral_force_solid_N"]),
-                np.abs(values["steady.front_outer_lateral_force_irw_N"]),
-            ),
-            "steady.power_crossover_radius_m": (
-                np.asarray(values["steady.frictional_power_solid_W"]),
-                np.asarray(values["steady.frictional_power_irw_W"]),
-            ),
-        }
-        for key, (solid, irw) in curves.items():
-            crossing = crossover_radius(sweep, solid, irw)
-            note = _crossover_note(sweep, solid, irw, crossing)
-            if note:
-                notes[key] = note
-            values[key] = _finite(crossing)
-        solid_force, irw_force = curves["steady.force_crossover_radius_m"]
-        small = [k for k, r in enumerate(sweep) if r <= FORCE_CHECK_RADIUS]
-        checks.append(
-            {
-                "name": f"Fig. 5: solid > IRW front-outer abs(Fy) at every R <= "
-                f"{FORCE_CHECK_RADIUS:.0f} m",
-                "value": None,
-                "limit": None,
-                "paper": None,
-                "passed": bool(small) and bool(np.all(solid_force[small] > irw_force[small])),
-            }
-        )
+    checks += _steady_summary(d, values, notes)
     summary: dict = {key: _entry(key, values[key], statistics.get(key)) for key in PAPER}
     for key, note in notes.items():
         summary[key]["note"] = note
     summary["checks"] = checks
-    run_attrs = {name: data for name, data in d.items() if name not in ensembles}
-    for name, runs in ensembles.items():
-        run_attrs.update({f"{name}-seed{seed}": data for seed, data in runs.items()})
-    summary["meta"] = {
-        "runs": {
-            name: {
-                "status": str(data.attrs.get("status")),
-                "vehicle": str(data.attrs.get("vehicle")),
-                "load": str(data.attrs.get("load")),
-                "wall_time_s": float(data.attrs.get("wall_time_s", math.nan)),
-            }
-            for name, data in sorted(run_attrs.items())
-        },
-        "ensemble": {
-            "seeds": seeds,
-            "figure_seed": seeds[0] if seeds else None,
-            "runs": sorted(ensembles),
-            "smooth_track_runs": sorted(name for name in d if name not in ensembles),
-            "bootstrap": dict(ensemble.BOOTSTRAP),
-        },
-        "steady": {
-            "lateral_acceleration_m_s2": STEADY_ACCELERATION,
-            "duration_s": STEADY_DURATION,
-            "mean_over_last_s": STEADY_WINDOW,
-        },
-    }
+    summary["meta"] = _summary_meta(d, ensembles, seeds)
     return _json_clean(summary)
 
 
