@@ -300,6 +300,64 @@ def _is_done(row: dict, metric_names: list[str], retry_failed: bool) -> bool:
     return row.get("status") == "ok" and set(metric_names) <= have
 
 
+def _open_client(study: Study, summary: SweepSummary, start: float, client: Any,
+                 scheduler: str | None, workers: int, threads_per_worker: int,
+                 warm: bool | None):
+    """(client, local cluster or None) for :func:`run_study`: the caller's ``client`` (left
+    open), one of the ``scheduler``, or a local cluster of ``workers`` processes (this process
+    warmed up meanwhile, :func:`run_study`; its start time into ``summary``)."""
+    from distributed import Client
+
+    if client is not None:
+        return client, None  # the caller's client, left open
+    if scheduler is not None:
+        try:
+            return Client(scheduler, timeout="10s"), None
+        except (OSError, TimeoutError) as exc:
+            raise InputError(
+                "--scheduler", scheduler, f"a reachable Dask scheduler ({exc})"
+            ) from None
+    cluster = local_cluster(0, threads_per_worker)  # the scheduler alone starts at once
+    try:
+        cluster.scale(workers)  # the workers start in the background ...
+        client = Client(cluster)
+        if numba_cache_is_cold() if warm is None else warm:
+            # ... while this process compiles or loads the engine
+            summary.warm_up_time_s = warm_up(study)
+        client.wait_for_workers(workers, timeout=WORKER_START_TIMEOUT)
+        summary.start_time_s = time.perf_counter() - start
+    except BaseException as exc:
+        if client is not None:
+            client.close()
+        cluster.close()
+        if isinstance(exc, TimeoutError):
+            raise ComputationError(
+                f"the local cluster did not start {workers} workers in "
+                f"{WORKER_START_TIMEOUT:g} s"
+            ) from None
+        raise
+    return client, cluster
+
+
+def _task_result(future: Any, value: Any, case: Any, out: Path) -> dict[str, Any]:
+    """The result of a finished task, as :func:`run_case` gives it (a task that raised, or
+    whose workers kept dying, as a failed one); a run's NetCDF bytes are written to
+    ``out/runs`` and replaced by the file's relative path."""
+    if future.status == "error":  # the task raised, or its workers kept dying
+        result = {"status": "failed", "error": _task_error(future.exception()), "metrics": {}}
+    elif future.status != "finished" or not isinstance(value, dict):
+        result = {"status": "failed", "error": f"task {future.status}", "metrics": {}}
+    else:
+        result = value
+    encoded = result.pop("netcdf_bytes", None)
+    if encoded is not None:
+        relative = f"{RUNS_DIR}/{case.case_id}.nc"
+        with atomic_path(out / relative) as tmp:
+            tmp.write_bytes(encoded)
+        result["netcdf"] = relative
+    return result
+
+
 def run_study(
     study: Study,
     out_dir: str | Path,
@@ -354,39 +412,11 @@ def run_study(
         summary.failed_in_table = sum(r.get("status") == "failed" for r in rows.values())
         return summary
 
-    from distributed import Client, as_completed
+    from distributed import as_completed
 
-    cluster = None
     own_client = client is None
-    if not own_client:
-        pass  # the caller's client, left open
-    elif scheduler is None:
-        cluster = local_cluster(0, threads_per_worker)  # the scheduler alone starts at once
-        try:
-            cluster.scale(workers)  # the workers start in the background ...
-            client = Client(cluster)
-            if numba_cache_is_cold() if warm is None else warm:
-                # ... while this process compiles or loads the engine
-                summary.warm_up_time_s = warm_up(study)
-            client.wait_for_workers(workers, timeout=WORKER_START_TIMEOUT)
-            summary.start_time_s = time.perf_counter() - start
-        except BaseException as exc:
-            if client is not None:
-                client.close()
-            cluster.close()
-            if isinstance(exc, TimeoutError):
-                raise ComputationError(
-                    f"the local cluster did not start {workers} workers in "
-                    f"{WORKER_START_TIMEOUT:g} s"
-                ) from None
-            raise
-    else:
-        try:
-            client = Client(scheduler, timeout="10s")
-        except (OSError, TimeoutError) as exc:
-            raise InputError(
-                "--scheduler", scheduler, f"a reachable Dask scheduler ({exc})"
-            ) from None
+    client, cluster = _open_client(study, summary, start, client, scheduler, workers,
+                                   threads_per_worker, warm)
     by_key = {}
     try:
         # one batch, so that the scheduler sees the whole group at once and queues it, handing
@@ -413,19 +443,7 @@ def run_study(
             )
             for future, value in completed:
                 case = by_key[future.key][1]
-                if future.status == "error":  # the task raised, or its workers kept dying
-                    exc = future.exception()
-                    result = {"status": "failed", "error": _task_error(exc), "metrics": {}}
-                elif future.status != "finished" or not isinstance(value, dict):
-                    result = {"status": "failed", "error": f"task {future.status}", "metrics": {}}
-                else:
-                    result = value
-                encoded = result.pop("netcdf_bytes", None)
-                if encoded is not None:
-                    relative = f"{RUNS_DIR}/{case.case_id}.nc"
-                    with atomic_path(out / relative) as tmp:
-                        tmp.write_bytes(encoded)
-                    result["netcdf"] = relative
+                result = _task_result(future, value, case, out)
                 future.release()
                 row = _row(case, override_keys, list(study.metrics), result)
                 rows[case.case_id] = row
