@@ -106,3 +106,34 @@ def test_the_committed_summary_is_the_current_reproduction_of_the_edcs_times(tmp
     fresh = json.loads((tmp_path / "r" / "summary.json").read_text(encoding="utf-8"))
     for key in ("edcs.off_time_s", "edcs.on_time_s", "edcs.curve_exit_time_s"):
         assert fresh[key]["per_seed"] == pytest.approx(summary[key]["per_seed"], rel=1e-9), key
+
+
+def test_a_generated_page_is_embedded_between_its_markers_only(tmp_path):
+    start, end = docs.embed_markers("table.md")
+    (tmp_path / "docs" / "generated").mkdir(parents=True)
+    with_markers = tmp_path / "docs" / "page.md"
+    with_markers.write_text(f"intro\n{start}\nold table\n{end}\noutro\n", encoding="utf-8")
+    without = tmp_path / "docs" / "other.md"
+    without.write_text("no markers\n", encoding="utf-8")
+    changed = docs.embed_generated(tmp_path, "table.md", "\n| a | b |\n|---|---|\n")
+    assert changed == [with_markers]
+    assert with_markers.read_text(encoding="utf-8") == (
+        f"intro\n{start}\n| a | b |\n|---|---|\n{end}\noutro\n")
+    assert without.read_text(encoding="utf-8") == "no markers\n"
+    assert docs.embed_generated(tmp_path, "table.md", "| a | b |\n|---|---|") == []
+    broken = tmp_path / "docs" / "broken.md"
+    broken.write_text(f"{start}\nno end\n", encoding="utf-8")
+    with pytest.raises(InputError, match="broken.md"):
+        docs.embed_generated(tmp_path, "table.md", "x")
+
+
+def test_the_pages_carry_the_committed_generated_pages():
+    """A page's embedded block is the committed generated page (what tramdyn docs wrote)."""
+    for generated in sorted((ROOT / "docs" / "generated").glob("*.md")):
+        start, end = docs.embed_markers(generated.name)
+        body = generated.read_text(encoding="utf-8").split("\n", 2)[2].strip("\n")
+        for page in (ROOT / "docs").rglob("*.md"):
+            text = page.read_text(encoding="utf-8")
+            if start in text:
+                block = text[text.index(start) + len(start):text.index(end)].strip("\n")
+                assert block == body, f"{page.name}: block of {generated.name} is stale"
