@@ -818,7 +818,10 @@ def cost_section(first_edcs_wall: float, first_steps: int) -> dict:
         "median_overhead": median_overhead,
         "load": load,
         "machine": machine_summary(),
-        "ok": overhead <= COST_LIMIT and steps["edcs"] == steps["irw"],
+        # per simulated second, what a user pays: with error-controlled steps the drive's
+        # states take part in the step choice, so its steps count in its cost (the former
+        # fixed-step check also asked for equal step counts)
+        "ok": overhead <= COST_LIMIT,
     }
 
 
@@ -1331,7 +1334,8 @@ def _page(r: dict) -> str:
         f"{COST_REPEATS} runs each, interleaved; `wall_time_s` (time stepping only). Machine: "
         f"{co['machine']}, load average at the start {co['load'][0]:.2f} (shared: the "
         "minimum is the fair figure). **Criterion** (issue 6): the drive adds at most "
-        f"{100 * COST_LIMIT:.0f} %."
+        f"{100 * COST_LIMIT:.0f} % of wall time per simulated second (the steps are the "
+        "error-controlled default's, so the drive's states take part in choosing them)."
     )
     add("")
     add("| mode | steps | wall times [s] | best [s] | µs / step (best) |")

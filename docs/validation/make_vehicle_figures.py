@@ -537,16 +537,60 @@ def tangent_section(plt) -> dict:
         out["max_fy"][mode] = float(np.abs(lateral).max())
         out["status"][mode] = data.attrs["status"]
         out.setdefault("rate", data.attrs["output_rate_hz"])
-    e, f = out["energy"], out["flange_time"]
+    out["ensemble"] = _tangent_ensemble(runs)
+    ens = out["ensemble"]
+    # the criteria of test_paper_section_2_tangent_irw_dissipates_more, on the ensemble (one
+    # seed decides nothing: the per-seed ratio spans a factor of ten)
     out["ok"] = (
         all(s == "ok" for s in out["status"].values())
-        and e["irw"] > 1.15 * e["solid"]
-        and f["irw"] > 1.5 * f["solid"]
+        and ens["all_ok"]
+        and ens["energy"].value > 1.2
+        and ens["energy"].ci90[0] > 1.0
+        and ens["flange"].ci90[0] > 1.0
     )
     return out
 
 
+def _tangent_ensemble(seed_one_runs: dict) -> dict:
+    """B1's frictional energy and flange-time share over irregularity seeds 1-10 (the
+    reproduction's ensemble), solid and IRW; seed 1 is the figures' runs."""
+    from tramdyn.analysis.ensemble import DEFAULT_SEEDS, ensemble_ratio
+
+    seeds = list(range(1, DEFAULT_SEEDS + 1))
+    energy = {mode: [] for mode in MODES}
+    flange = {mode: [] for mode in MODES}
+    all_ok = True
+    for seed in seeds:
+        for mode in MODES:
+            data = seed_one_runs[mode] if seed == 1 else _simulation(
+                "tangent", f"drive.mode={mode}", f"track.irregularity.seed={seed}").run()
+            all_ok &= data.attrs["status"] == "ok"
+            energy[mode].append(_bogie_energy(data))
+            lateral = data["lateral_force"].sel(wheel=list(B1_WHEELS)).values
+            flange[mode].append(float((np.abs(lateral) > FLANGE_PROXY).mean()))
+    return {
+        "seeds": seeds,
+        "all_ok": all_ok,
+        "energy": ensemble_ratio(energy["irw"], energy["solid"], seeds),
+        "flange": ensemble_ratio(flange["irw"], flange["solid"], seeds),
+        "mean_energy": {mode: float(np.mean(energy[mode])) for mode in MODES},
+        "irw_less": sum(i < s for i, s in zip(energy["irw"], energy["solid"], strict=True)),
+    }
+
+
+#: (force, displacement) tolerances of the mirror check per integrator, as in
+#: tests/sim/test_engine.py::test_left_and_right_curves_mirror_each_other (the reasons there):
+#: fixed steps show the model's symmetry to round-off; the error-controlled default takes
+#: different steps on the two sides, so it mirrors to its step error
+MIRROR_TOLERANCES = {"ros2": (1e-3, 1e-7), "ros2-adaptive": (3e-2, 2e-6)}
+
+
 def mirror() -> dict:
+    return {method: _mirror(method, *tolerances)
+            for method, tolerances in MIRROR_TOLERANCES.items()}
+
+
+def _mirror(method: str, force_tolerance: float, displacement_tolerance: float) -> dict:
     runs = {
         direction: _simulation(
             "curve",
@@ -554,6 +598,7 @@ def mirror() -> dict:
             "drive.mode=solid",
             "duration=3.0",
             f"track.curve.direction={direction}",
+            f"solver.method={method}",
         ).run()
         for direction in ("left", "right")
     }
@@ -589,9 +634,12 @@ def mirror() -> dict:
         "y_diff": y_diff,
         "energy": energy,
         "energy_dev": energy_dev,
+        "worst_ratio": worst_ratio,
+        "steps": (left.attrs["n_steps"], right.attrs["n_steps"]),
+        "tolerances": (force_tolerance, displacement_tolerance),
         "ok": left.attrs["status"] == right.attrs["status"] == "ok"
-        and worst_ratio < 1e-3
-        and y_diff < 1e-7
+        and worst_ratio < force_tolerance
+        and y_diff < displacement_tolerance
         and abs(energy_dev) < 1e-4,
     }
 
@@ -922,15 +970,18 @@ def _page(r: dict) -> str:
     add("### 6b. Tangent, 40 km/h, ERRI B176 high: solid axles vs IRW (paper Figs. 2, 3)")
     add("")
     add(
-        "The `tangent` preset (irregularity seed 1, band 3–150 m) with `drive.mode=solid` and "
+        "The `tangent` preset (band 3–150 m; figures and table: irregularity seed 1) with "
+        "`drive.mode=solid` and "
         f"`irw`, recorded at {tg['rate']:.0f} Hz. Paper: the solid axles' self-centring avoids "
         "or limits flange contact, so the IRW bogie has more and higher lateral-force peaks and "
         "dissipates more energy (5.7 kJ vs 3.7 kJ). Flange-contact proxy: time fraction of the "
         f"four B1 wheel-samples with |Fy| > {FLANGE_PROXY / 1e3:.0f} kN (dotted lines); peaks: "
         f"local maxima of |Fy| above {PEAK_LEVEL / 1e3:.0f} kN per wheel, at least "
         f"{PEAK_SEPARATION} s apart, summed over the four wheels. **Criteria** "
-        "(`test_paper_section_2_tangent_irw_dissipates_more`): E_IRW > 1.15 E_solid and "
-        "flange-time fraction IRW > 1.5 × solid."
+        "(`test_paper_section_2_tangent_irw_dissipates_more`), on the ensemble of seeds "
+        f"{tg['ensemble']['seeds'][0]}–{tg['ensemble']['seeds'][-1]} (one seed decides "
+        "nothing): E_IRW / E_solid (ratio of the mean energies) > 1.2 with its 90 % bootstrap "
+        "interval above 1, and the interval of the flange-time ratio above 1."
     )
     add("")
     add("![tangent lateral](vehicle_tangent_lateral.png)")
@@ -960,12 +1011,25 @@ def _page(r: dict) -> str:
         f"| max abs(Fy) [kN] | {tm['solid'] / 1e3:.2f} | {tm['irw'] / 1e3:.2f} |"
         f" {tm['irw'] / tm['solid']:.2f} |"
     )
-    add(f"| check | {_check(tg['ok'])} | | |")
+    ens = tg["ensemble"]
+    seeds = f"seeds {ens['seeds'][0]}–{ens['seeds'][-1]}"
+    add(
+        f"| frictional energy B1, mean of {seeds} [kJ] | {ens['mean_energy']['solid'] / 1e3:.3f}"
+        f" | {ens['mean_energy']['irw'] / 1e3:.3f} | {ens['energy'].value:.2f} "
+        f"({ens['energy'].ci90[0]:.2f}–{ens['energy'].ci90[1]:.2f}) |"
+    )
+    add(
+        f"| time fraction abs(Fy) > {FLANGE_PROXY / 1e3:.0f} kN, ratio of the means, {seeds} |"
+        f" | | {ens['flange'].value:.2f} ({ens['flange'].ci90[0]:.2f}–"
+        f"{ens['flange'].ci90[1]:.2f}) |"
+    )
+    add(f"| check ({seeds}) | {_check(tg['ok'])} | | |")
     add("")
     add(r["tangent_note"])
     add("")
 
-    mi = r["mirror"]
+    mirrors = r["mirror"]
+    mi = mirrors["ros2"]
     add("### 6c. Left and right curves mirror each other")
     add("")
     add(
@@ -973,9 +1037,10 @@ def _page(r: dict) -> str:
         "`right`. **Compared:** lateral force of a wheel in the left curve with minus that of "
         "its mirror wheel (other side) in the right curve; longitudinal forces equal; axle "
         "lateral displacements opposite; B1 frictional energies equal. **Tolerances** "
-        "(`test_left_and_right_curves_mirror_each_other`): max abs(Fy_left + Fy_right) < 1e-3 × "
-        "max abs(Fy_left), the same for Fx (difference, scale at least 1 N), displacements "
-        "1e-7 m, energy 1e-4."
+        "(`test_left_and_right_curves_mirror_each_other`), with fixed steps (`ros2`, 0.5 ms: "
+        "the same steps on both sides, so the model's symmetry to round-off): max "
+        "abs(Fy_left + Fy_right) < 1e-3 × max abs(Fy_left), the same for Fx (difference, scale "
+        "at least 1 N), displacements 1e-7 m, energy 1e-4. The table is that run."
     )
     add("")
     add(
@@ -993,6 +1058,16 @@ def _page(r: dict) -> str:
         f"Axle lateral displacements: max abs(y_left + y_right) = {mi['y_diff']:.2e} m; B1 "
         f"energy left {mi['energy'][0]:.2f} J, right {mi['energy'][1]:.2f} J "
         f"({mi['energy_dev']:+.1e}) — {_check(mi['ok'])}."
+    )
+    add("")
+    ad = mirrors["ros2-adaptive"]
+    add(
+        "With the error-controlled default (`ros2-adaptive`) round-off tips the step "
+        f"controller differently on the two sides ({ad['steps'][0]} against {ad['steps'][1]} "
+        "steps), so the two runs are two approximations of the flange impact, each within the "
+        f"step error: forces {100 * ad['worst_ratio']:.2f} % of their peak apart (tolerance "
+        f"{100 * ad['tolerances'][0]:.0f} %), displacements {ad['y_diff']:.2e} m (tolerance "
+        f"{ad['tolerances'][1]:.0e} m), energy {ad['energy_dev']:+.1e} — {_check(ad['ok'])}."
     )
     add("")
 
@@ -1044,17 +1119,24 @@ def _page(r: dict) -> str:
 
 
 def _tangent_note(tg: dict) -> str:
-    te, paper = tg["energy"], PAPER_TANGENT_ENERGY
-    ours_ratio, paper_ratio = te["irw"] / te["solid"], paper["irw"] / paper["solid"]
+    ens = tg["ensemble"]
+    te, paper = ens["mean_energy"], PAPER_TANGENT_ENERGY
+    ours_ratio, paper_ratio = ens["energy"].value, paper["irw"] / paper["solid"]
     factor = (paper["solid"] + paper["irw"]) / (te["solid"] + te["irw"])
     order = (
         "more than the solid axles, as in the paper"
         if ours_ratio > 1
         else ("**less** than the solid axles, opposite to the paper")
     )
+    seed_one = tg["energy"]["irw"] / tg["energy"]["solid"]
     return (
-        f"Our IRW bogie dissipates {ours_ratio:.2f}× the solid-axle bogie's energy ({order}; "
-        f"paper {paper_ratio:.2f}×). Our absolute level is far below the paper's: "
+        f"Over seeds {ens['seeds'][0]}–{ens['seeds'][-1]} our IRW bogie dissipates "
+        f"{ours_ratio:.2f}× the solid-axle bogie's energy ({order}; paper {paper_ratio:.2f}× on "
+        f"its one sample); on {ens['irw_less']} of the {len(ens['seeds'])} seeds it dissipates "
+        f"less ({'seed 1 among them' if seed_one < 1 else 'not seed 1'}: {seed_one:.2f}×): "
+        "the IRW bogie reaches the flanges in long "
+        "bouts on some tracks and hardly at all on others. Our mean absolute level is far "
+        "below the paper's: "
         f"{100 * te['solid'] / paper['solid']:.1f} % of it with solid axles, "
         f"{100 * te['irw'] / paper['irw']:.1f} % with IRW, and our lateral forces peak at "
         f"{tg['max_fy']['irw'] / 1e3:.1f} kN. It was not expected to match closely: the "
