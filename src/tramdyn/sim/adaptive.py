@@ -86,18 +86,21 @@ from tramdyn.drive.speed_profile import speed_profile_step, standing
 from tramdyn.drive.torque_program import A_BASE
 from tramdyn.kernel import kernel
 from tramdyn.sim.integrate import (
-    AUTHORITY_CHANGE,
     C_ACCEPTED,
     C_EDCS_REDOS,
     C_LANDINGS,
     C_REJECTED,
     C_RHS,
-    _on_limit,
     compute_jacobian,
+    derailed,
+    drive_loops_changed,
     factor_blocks,
+    note_drive_loops,
+    record,
+    rosenbrock_stages,
     solve_blocks,
 )
-from tramdyn.sim.rhs import D_TORQUE_REFERENCE, N_DIAG, rhs
+from tramdyn.sim.rhs import rhs
 
 #: the embedded weights b̂ of ROS34PW2 (Rang and Angermann 2005), in the α/Γ form
 ROS34PW2_EMBEDDED = (
@@ -199,7 +202,7 @@ def embedded_tableau(name: str = "ros34pw2") -> tuple:
     - ``ros2``: ŷ = y_n + h k_1, the linearly implicit Euler step inside ROS2, order 1 for any
       W, the estimate of Verwer et al. (1999).
     """
-    from tramdyn.sim.integrate import rosenbrock_tableau
+    from tramdyn.sim.integrate import ros34pw2_gamma, rosenbrock_tableau
 
     a, c, m, stage_time, gamma = rosenbrock_tableau(name)
     if name == "ros2":
@@ -207,14 +210,7 @@ def embedded_tableau(name: str = "ros34pw2") -> tuple:
         return a, c, m, m - m_hat, stage_time, gamma, 1
     if name != "ros34pw2":
         raise ValueError(f"no embedded solution for {name!r}")
-    big_gamma = np.diag(np.full(4, gamma))
-    big_gamma[1, 0] = -0.871733043016918
-    big_gamma[2, 0] = -0.903380570130441
-    big_gamma[2, 1] = 0.0541806723880953
-    big_gamma[3, 0] = 0.242123807060953
-    big_gamma[3, 1] = -1.22325058390451
-    big_gamma[3, 2] = 0.545260255335102
-    m_hat = np.array(ROS34PW2_EMBEDDED) @ np.linalg.inv(big_gamma)
+    m_hat = np.array(ROS34PW2_EMBEDDED) @ np.linalg.inv(ros34pw2_gamma())
     return a, c, m, m - m_hat, stage_time, gamma, 2
 
 
@@ -240,23 +236,6 @@ def w_scale_stability(scale: float, tableau=None, points: int = 300) -> float:
 def _copy(source, target):
     for i in range(source.size):
         target[i] = source[i]
-
-
-@kernel
-def _record(row, t, state, diagnostics, bogie_authority, record_time, record_state,
-            record_diag, record_authority, record_driver, driver_state, recorded_driver):
-    """One record into row ``row`` of the record arrays (:class:`tramdyn.sim.records.
-    RecordBuffer`)."""
-    record_time[row] = t
-    for k in range(state.size):
-        record_state[row, k] = state[k]
-    for w in range(diagnostics.shape[0]):
-        for c in range(N_DIAG):
-            record_diag[row, w, c] = diagnostics[w, c]
-    for b in range(bogie_authority.size):
-        record_authority[row, b] = bogie_authority[b]
-    for c in range(recorded_driver.size):
-        record_driver[row, c] = driver_state[recorded_driver[c]]
 
 
 @kernel
@@ -455,40 +434,357 @@ def _driver_samples(t, state, driver, control, settings):
     return changed
 
 
+@kernel
+def _take_record(t, record_index, state, diagnostics, bogie_authority, output):
+    """Record number ``record_index`` at t, into row record_index − record_base of the
+    records; ``output`` = (records, driver state, recorded driver entries, record_base).
+
+    Returns (the next record index, False), or (record_index, True) when the rows given are
+    full.
+    """
+    records, driver_state, recorded_driver, record_base = output
+    row = record_index - record_base
+    if row >= records[0].size:
+        return record_index, True
+    record(row, t, state, diagnostics, bogie_authority, records, driver_state,
+           recorded_driver)
+    return record_index + 1, False
+
+
+@kernel
+def _edcs_at_start(t, state, k1, args, diagnostics, counters, edcs_on, edcs, sampling,
+                   bogie_authority, signals, sample_time):
+    """The EDCS samples up to the start of a run (t = 0), on the signals of this state (k1
+    re-evaluated when the authority moved); the previous signals ``sampling`` holds set to
+    this state's. ``signals`` = (torque requests, wheel speeds, the two at a step's end)."""
+    torque_request, wheel_speed = signals[0], signals[1]
+    torque_prev, speed_prev = sampling[2], sampling[3]
+    if edcs_on and sampling[1][0] * sample_time <= t + TIME_EPS:
+        _copy(torque_request, torque_prev)
+        _copy(wheel_speed, speed_prev)
+        _, moved = _edcs_samples(t, t, torque_request, wheel_speed, edcs, sampling,
+                                 bogie_authority, sample_time)
+        if moved:
+            rhs(t, state, k1, *args, diagnostics)
+            counters[C_RHS] += 1
+    _copy(torque_request, torque_prev)
+    _copy(wheel_speed, speed_prev)
+
+
+@kernel
+def _hold_standing(t, end_stop, record_index, n_records, interval, state, k1, args,
+                   diagnostics, counters, edcs_on, edcs, sampling, bogie_authority, signals,
+                   output, driver, stops, control, settings):
+    """Standing at a stop: the state held up to the driver's next sample (or ``end_stop``),
+    with its records and the EDCS's samples of the held state; then the driver samples.
+
+    Returns (t, record_index, status).
+    """
+    torque_request, wheel_speed, torque_now, speed_now = signals
+    torque_prev, speed_prev = sampling[2], sampling[3]
+    sample_time = settings[P_SAMPLE_TIME]
+    t_next = min(control[A_DRIVER_NEXT] * settings[P_DRIVER_TIME], end_stop)
+    while record_index < n_records:
+        t_record = record_index * interval
+        if t_record > t_next + 1e-12:
+            break
+        record_index, full = _take_record(t_record, record_index, state, diagnostics,
+                                          bogie_authority, output)
+        if full:
+            return t, record_index, STATUS_RECORDS_FULL
+    if edcs_on:
+        # the EDCS keeps sampling (the signals of the held state)
+        _copy(torque_request, torque_now)
+        _copy(wheel_speed, speed_now)
+        _copy(torque_now, torque_prev)
+        _copy(speed_now, speed_prev)
+        while sampling[1][0] * sample_time <= t_next + TIME_EPS:
+            inside, _ = _edcs_samples(t, t_next, torque_now, speed_now, edcs, sampling,
+                                      bogie_authority, sample_time)
+            if inside < 0.0:
+                break
+    control[A_HELD_TIME] += t_next - t
+    t = t_next
+    _pass_stops(t, state, stops)
+    _driver_samples(t, state, driver, control, settings)
+    if driver[11][0] == 0.0:
+        control[A_FORCE_JACOBIAN] = 1.0  # moving again: a fresh W for the first step
+    status = rhs(t, state, k1, *args, diagnostics)
+    counters[C_RHS] += 1
+    _copy(torque_request, torque_prev)
+    _copy(wheel_speed, speed_prev)
+    return t, record_index, status
+
+
+@kernel
+def _step_over(t, stop, kind, state, k1, args, diagnostics, counters, stops):
+    """A discontinuity as good as reached (within 2 ``MARGIN``): step over it and start afresh
+    a hair behind it (k1 re-evaluated there). Returns the new t."""
+    position_stops, position_next, _, _, index_s, index_speed = stops
+    if kind == STOP_POSITION:
+        state[index_s] = position_stops[position_next[0]] + MARGIN * max(
+            state[index_speed], 0.0
+        )
+    else:
+        t = stop + MARGIN
+    _pass_stops(t, state, stops)
+    rhs(t, state, k1, *args, diagnostics)
+    counters[C_RHS] += 1
+    return t
+
+
+@kernel
+def _step_to_stop(t, h, stop, kind):
+    """The step from t of proposed size h, shortened to end on the stop (a hair before a
+    discontinuity) when it would reach it, halved into two even steps when it would nearly.
+
+    Returns (h, whether the step ends on the stop).
+    """
+    landing = False
+    if stop - t <= h * (1.0 + 1e-9):
+        h = stop - t
+        landing = True
+        if kind != STOP_EXACT:
+            h -= MARGIN
+    elif stop - t < 1.5 * h:
+        h = 0.5 * (stop - t)  # two even steps rather than a long and a tiny one
+    return h, landing
+
+
+@kernel
+def _prepare_matrices(t, h, landing, state, k1, args, diagnostics, blocks, jacobian,
+                      axle_authority, gamma, control, settings, counters):
+    """The factorised matrices (I − γ h W) for a step of size h from t: a new Jacobian when
+    forced, stale (``P_JACOBIAN_INTERVAL``) or the drives' loops changed, else a new
+    factorisation when h left the band around h_f (:data:`CONTROLLER`; steps shortened to a
+    stop keep a larger h_f).
+
+    Returns 0 (kept), 1 (new Jacobian) or 2 (re-factorised), for the step log.
+    """
+    authority_at_update, saturated_at_update, torque_limit = jacobian
+    refresh = control[A_FORCE_JACOBIAN] != 0.0 or control[A_FACTOR_STEP] == 0.0
+    if t - control[A_JACOBIAN_TIME] >= settings[P_JACOBIAN_INTERVAL]:
+        refresh = True
+    if drive_loops_changed(axle_authority, authority_at_update, diagnostics,
+                           saturated_at_update, torque_limit, True):
+        refresh = True
+    if refresh:
+        note_drive_loops(axle_authority, authority_at_update, diagnostics, saturated_at_update,
+                         torque_limit)
+        compute_jacobian(t, state, k1, args, blocks, counters, diagnostics)
+        control[A_JACOBIAN_TIME] = t
+        control[A_FORCE_JACOBIAN] = 0.0
+        factor_blocks(gamma * h, blocks, counters)
+        control[A_FACTOR_STEP] = h
+        return 1.0
+    factor_step = control[A_FACTOR_STEP]
+    if h > settings[P_REFACTOR_UP] * factor_step or (
+        h < settings[P_REFACTOR_DOWN] * factor_step and not landing
+    ):
+        factor_blocks(gamma * h, blocks, counters)
+        control[A_FACTOR_STEP] = h
+        return 2.0
+    return 0.0
+
+
+@kernel
+def _embedded_solution(state, stages, stage_m, stage_e, y_new, error):
+    """The step's end y_new = y + Σ m_j u_j and the error estimate Σ e_j u_j."""
+    for k in range(state.size):
+        increment = 0.0
+        estimate = 0.0
+        for j in range(stage_m.size):
+            increment += stage_m[j] * stages[j, k]
+            estimate += stage_e[j] * stages[j, k]
+        y_new[k] = state[k] + increment
+        error[k] = estimate
+
+
+@kernel
+def error_norm(state, y_new, error, atol, rtol):
+    """max over the states of |error| / (atol + rtol · max(|y|, |y_new|)), and the index of
+    the state that sets it (−1: none); a non-finite ratio makes it inf.
+
+    The max norm: a flange impact on one wheel is not averaged away by the other states.
+    """
+    norm = 0.0
+    worst = -1
+    for k in range(state.size):
+        scale = atol[k] + rtol[k] * max(abs(state[k]), abs(y_new[k]))
+        ratio = abs(error[k]) / scale
+        if not ratio <= norm:  # also catches NaN
+            norm = ratio if math.isfinite(ratio) else math.inf
+            worst = k
+    return norm, worst
+
+
+@kernel
+def _log_attempt(log, log_count, t, h, norm, matrices, kind, landing, worst):
+    """One row of the step log (:data:`L_TIME` ...) while it has room."""
+    if log_count[0] < log.shape[0]:
+        row = log_count[0]
+        log[row, L_TIME] = t
+        log[row, L_STEP] = h
+        log[row, L_NORM] = norm
+        log[row, L_OUTCOME] = 0.0 if norm <= 1.0 else 1.0
+        log[row, L_JACOBIAN] = matrices
+        log[row, L_STOP] = kind + 1.0 if landing else 0.0
+        log[row, L_WORST] = worst
+        log_count[0] += 1
+
+
+@kernel
+def _reject(t, h, norm, exponent, control, settings, counters):
+    """A rejected step of size h from t: the next attempt's size, the Jacobian renewed after
+    ``P_REJECTIONS_RENEW`` rejections in a row. Returns True when that size is below
+    ``P_MIN_STEP`` (the run stops)."""
+    counters[C_REJECTED] += 1
+    factor = 0.25
+    if math.isfinite(norm):
+        factor = max(settings[P_SHRINK_MIN], settings[P_SAFETY] * norm**exponent)
+    control[A_STEP] = h * factor
+    control[A_REJECT_STREAK] += 1.0
+    renew = control[A_REJECT_STREAK] >= settings[P_REJECTIONS_RENEW]
+    if renew and control[A_JACOBIAN_TIME] != t:
+        control[A_FORCE_JACOBIAN] = 1.0
+    return control[A_STEP] < settings[P_MIN_STEP]
+
+
+@kernel
+def _end_point(t, h, stop, kind, landing, y_new, stops):
+    """The time of the step's end; a step landing on a discontinuity ends a hair past it (in
+    time, or in position: y_new's s moved)."""
+    position_stops, position_next, _, _, index_s, index_speed = stops
+    t_new = t + h
+    if landing:
+        if kind == STOP_EXACT:
+            t_new = stop
+        elif kind == STOP_TIME:
+            t_new = stop + MARGIN
+        else:  # a hair past the discontinuity in position
+            y_new[index_s] = position_stops[position_next[0]] + MARGIN * max(
+                y_new[index_speed], 0.0
+            )
+    return t_new
+
+
+@kernel
+def _dense_records(t, t_new, record_index, n_records, interval, state, k1, y_new, k_next,
+                   stage, k_stage, diag_stage, args, counters, bogie_authority, output):
+    """The records at the instants in (t, t_new) by dense output (the cubic Hermite
+    interpolant of the step, the right-hand side there for the forces; the authority is the
+    step's). A record instant at t_new itself is left to the accepted step, taken after the
+    EDCS and the driver have sampled there (as the fixed-step engine records a step's start
+    after its controllers' updates).
+
+    Returns (record_index, whether a record is due at t_new, whether the rows are full).
+    """
+    span = t_new - t
+    while record_index < n_records:
+        t_record = record_index * interval
+        if t_record > t_new + 1e-12:
+            break
+        if t_record >= t_new - 1e-12 or span <= 0.0:
+            return record_index, True, False
+        if record_index - output[3] >= output[0][0].size:
+            return record_index, False, True
+        theta = min(1.0, max(0.0, (t_record - t) / span))
+        _interpolate(theta, span, state, k1, y_new, k_next, stage)
+        rhs(t_record, stage, k_stage, *args, diag_stage)
+        counters[C_RHS] += 1
+        record_index, _ = _take_record(t_record, record_index, stage, diag_stage,
+                                       bogie_authority, output)
+    return record_index, False, False
+
+
+@kernel
+def _edcs_in_step(t, t_new, torque_now, speed_now, edcs_on, edcs, sampling, bogie_authority,
+                  sample_time, control, counters, log, log_count):
+    """The EDCS samples in (t, t_new] of a step about to be accepted. When a sample inside
+    the step moved the authority, the EDCS is restored to the step's start and the step is to
+    be redone ending on that sample (``A_EDCS_STOP``).
+
+    Returns (redo, whether the authority moved at t_new).
+    """
+    if not (edcs_on and sampling[1][0] * sample_time <= t_new + TIME_EPS):
+        return False, False
+    samples = int(math.floor(t_new / sample_time + 1e-9)) - sampling[1][0] + 1
+    _edcs_snapshot(edcs, sampling, samples)
+    inside, moved = _edcs_samples(t, t_new, torque_now, speed_now, edcs, sampling,
+                                  bogie_authority, sample_time)
+    if inside >= 0.0:
+        _edcs_restore(edcs, sampling, bogie_authority)
+        control[A_EDCS_STOP] = inside
+        counters[C_EDCS_REDOS] += 1
+        if log_count[0] > 0 and log_count[0] <= log.shape[0]:
+            log[log_count[0] - 1, L_OUTCOME] = 2.0
+        return True, moved
+    return False, moved
+
+
+@kernel
+def _at_accepted_end(t, state, k1, args, diagnostics, counters, moved, record_at_end,
+                     record_index, driver, sampling, signals, bogie_authority, output, stops,
+                     control, settings):
+    """At the end (t, state) of an accepted step, k1 and ``diagnostics`` its right-hand side:
+    the driver samples; k1 re-evaluated when the right-hand side changed at t (``moved``: the
+    EDCS authority, or the driver's torque or rest); the record due at t; the EDCS's previous
+    signals set to these; the stops passed.
+
+    Returns (record_index, whether the record rows are full).
+    """
+    torque_request, wheel_speed, torque_now, speed_now = signals
+    if driver[0] and _driver_samples(t, state, driver, control, settings):
+        moved = True  # a new driver torque (or the state set to rest) from t on
+    if moved:  # the right-hand side changed at t: the next step starts from the new one
+        rhs(t, state, k1, *args, diagnostics)
+        counters[C_RHS] += 1
+        _copy(torque_request, torque_now)
+        _copy(wheel_speed, speed_now)
+    if record_at_end:
+        record_index, full = _take_record(t, record_index, state, diagnostics,
+                                          bogie_authority, output)
+        if full:
+            return record_index, True
+    _copy(torque_now, sampling[2])
+    _copy(speed_now, sampling[3])
+    _pass_stops(t, state, stops)
+    return record_index, False
+
+
+@kernel
+def _accepted(h, norm, landing, exponent, control, settings, counters):
+    """The statistics of an accepted step of size h and the next step's proposal:
+    h · clip(safety · norm^exponent, shrink_min, growth_max), no growth right after a
+    rejection, growth below ``hold_growth`` not taken; a step shortened to a stop keeps the
+    proposal."""
+    counters[C_ACCEPTED] += 1
+    if landing:
+        counters[C_LANDINGS] += 1
+    if h < control[A_MIN_STEP]:
+        control[A_MIN_STEP] = h
+    if h > control[A_MAX_STEP]:
+        control[A_MAX_STEP] = h
+    if not landing and h < control[A_MIN_FREE_STEP]:
+        control[A_MIN_FREE_STEP] = h
+    growth = settings[P_GROWTH_MAX] if control[A_REJECT_STREAK] == 0.0 else 1.0
+    factor = growth
+    if norm > 0.0:
+        factor = min(growth, max(settings[P_SHRINK_MIN], settings[P_SAFETY] * norm**exponent))
+    if factor > 1.0 and factor < settings[P_HOLD_GROWTH]:
+        factor = 1.0
+    if not (landing and h < control[A_STEP]):
+        control[A_STEP] = h * factor
+    control[A_REJECT_STREAK] = 0.0
+
+
 @kernel(entry=True)
 def run_adaptive(
-    t,
-    t_end,
-    final,
-    state,
-    record_index,
-    record_base,
-    n_records,
-    record_time,
-    record_state,
-    record_diag,
-    record_authority,
-    record_driver,
-    recorded_driver,
-    args,
-    work,
-    edcs_on,
-    edcs,
-    wheel_speed,
-    torque_request,
-    bogie_authority,
-    sampling,
-    safety,
-    blocks,
-    jacobian,
-    tableau,
-    tolerance,
-    stops,
-    control,
-    settings,
-    counters,
-    log,
-    log_count,
+    t, t_end, final, state,
+    record_index, record_base, n_records, record_time, record_state, record_diag,
+    record_authority, record_driver, recorded_driver,
+    args, work, edcs_on, edcs, wheel_speed, torque_request, bogie_authority, sampling, safety,
+    blocks, jacobian, tableau, tolerance, stops, control, settings, counters, log, log_count,
     driver,
 ):
     """Advance from (t, state) with error-controlled Rosenbrock-W steps, in place, to the first
@@ -522,23 +818,14 @@ def run_adaptive(
     """
     (k1, k_next, y_new, stage, k_stage, error, diagnostics, diag_next, diag_stage, torque_now,
      speed_now) = work
-    n = state.size
     stage_a, stage_c, stage_m, stage_e, stage_time, gamma, embedded_order, stages = tableau
     exponent = -1.0 / (embedded_order + 1.0)
-    n_stages = stage_m.size
-    atol, rtol = tolerance
-    authority_at_update, saturated_at_update, torque_limit = jacobian
-    yq_limit, yq_distance, above, speed_index = safety
-    position_stops, position_next, time_stops, time_next, index_s, index_speed = stops
-    axle_authority = edcs[9]
-    edcs_state = edcs[1]
-    torque_prev, speed_prev = sampling[2], sampling[3]
     driver_on = driver[0]
-    driver_state, at_rest = driver[8], driver[11]
     sample_time = settings[P_SAMPLE_TIME]
-    max_step = settings[P_MAX_STEP]
-    n_rows = record_time.size
-    n_wheels = diagnostics.shape[0]
+    interval = settings[P_RECORD_INTERVAL]
+    records = (record_time, record_state, record_diag, record_authority, record_driver)
+    output = (records, driver[8], recorded_driver, record_base)
+    signals = (torque_request, wheel_speed, torque_now, speed_now)
 
     if driver_on:
         _driver_samples(t, state, driver, control, settings)
@@ -546,301 +833,82 @@ def run_adaptive(
     counters[C_RHS] += 1
     if status != 0:
         return t, record_index, status
-    if edcs_on and sampling[1][0] * sample_time <= t + TIME_EPS:
-        # samples up to the start (t = 0 of a run): the signals of this state
-        _copy(torque_request, torque_prev)
-        _copy(wheel_speed, speed_prev)
-        _, moved = _edcs_samples(t, t, torque_request, wheel_speed, edcs, sampling,
-                                 bogie_authority, sample_time)
-        if moved:
-            rhs(t, state, k1, *args, diagnostics)
-            counters[C_RHS] += 1
-    _copy(torque_request, torque_prev)
-    _copy(wheel_speed, speed_prev)
+    _edcs_at_start(t, state, k1, args, diagnostics, counters, edcs_on, edcs, sampling,
+                   bogie_authority, signals, sample_time)
     _pass_stops(t, state, stops)
-
-    interval = settings[P_RECORD_INTERVAL]
     if record_index < n_records and t >= record_index * interval - 1e-9:
-        if record_index - record_base >= n_rows:
+        record_index, full = _take_record(t, record_index, state, diagnostics, bogie_authority,
+                                          output)
+        if full:
             return t, record_index, STATUS_RECORDS_FULL
-        _record(record_index - record_base, t, state, diagnostics, bogie_authority,
-                record_time, record_state, record_diag, record_authority, record_driver,
-                driver_state, recorded_driver)
-        record_index += 1
     end_stop = t_end if final else math.inf
     while t < t_end - TIME_EPS:
-        if driver_on and at_rest[0] > 0.0:
-            # -- standing at a stop: the state held up to the driver's next sample -----------
-            t_next = min(control[A_DRIVER_NEXT] * settings[P_DRIVER_TIME], end_stop)
-            while record_index < n_records:
-                t_record = record_index * interval
-                if t_record > t_next + 1e-12:
-                    break
-                if record_index - record_base >= n_rows:
-                    return t, record_index, STATUS_RECORDS_FULL
-                _record(record_index - record_base, t_record, state, diagnostics,
-                        bogie_authority, record_time, record_state, record_diag,
-                        record_authority, record_driver, driver_state, recorded_driver)
-                record_index += 1
-            moved = False
-            if edcs_on:
-                # the EDCS keeps sampling (the signals of the held state)
-                _copy(torque_request, torque_now)
-                _copy(wheel_speed, speed_now)
-                _copy(torque_now, torque_prev)
-                _copy(speed_now, speed_prev)
-                while sampling[1][0] * sample_time <= t_next + TIME_EPS:
-                    inside, changed = _edcs_samples(t, t_next, torque_now, speed_now, edcs,
-                                                    sampling, bogie_authority, sample_time)
-                    moved = moved or changed
-                    if inside < 0.0:
-                        break
-            control[A_HELD_TIME] += t_next - t
-            t = t_next
-            _pass_stops(t, state, stops)
-            _driver_samples(t, state, driver, control, settings)
-            if at_rest[0] == 0.0:
-                control[A_FORCE_JACOBIAN] = 1.0  # moving again: a fresh W for the first step
-            status = rhs(t, state, k1, *args, diagnostics)
-            counters[C_RHS] += 1
-            _copy(torque_request, torque_prev)
-            _copy(wheel_speed, speed_prev)
+        if driver_on and driver[11][0] > 0.0:
+            t, record_index, status = _hold_standing(
+                t, end_stop, record_index, n_records, interval, state, k1, args, diagnostics,
+                counters, edcs_on, edcs, sampling, bogie_authority, signals, output, driver,
+                stops, control, settings,
+            )
             if status != 0:
                 return t, record_index, status
             continue
-        # -- the matrices ------------------------------------------------------------------
-        refresh = control[A_FORCE_JACOBIAN] != 0.0 or control[A_FACTOR_STEP] == 0.0
-        if t - control[A_JACOBIAN_TIME] >= settings[P_JACOBIAN_INTERVAL]:
-            refresh = True
-        for a in range(axle_authority.size):
-            if abs(axle_authority[a] - authority_at_update[a]) > AUTHORITY_CHANGE:
-                refresh = True
-        # a reference coming off (or going onto) its limit switches the electric shaft's loop
-        # gain on (off): renew the blocks at once (see tramdyn.sim.integrate)
-        for w in range(n_wheels):
-            if _on_limit(diagnostics[w, D_TORQUE_REFERENCE], torque_limit) != (
-                saturated_at_update[w]
-            ):
-                refresh = True
-        # -- the step size ----------------------------------------------------------------
-        h = min(control[A_STEP], max_step)
+        # -- the step size, to the next stop ----------------------------------------------
         stop, kind = _next_stop(t, end_stop, state, k1, control, settings, stops, edcs_on,
-                                edcs_state, driver_on)
-        landing = False
+                                edcs[1], driver_on)
         if kind != STOP_EXACT and stop - t <= 2.0 * MARGIN:
-            # a discontinuity as good as reached: step over it and start afresh behind it
-            if kind == STOP_POSITION:
-                state[index_s] = position_stops[position_next[0]] + MARGIN * max(
-                    state[index_speed], 0.0
-                )
-            else:
-                t = stop + MARGIN
-            _pass_stops(t, state, stops)
-            rhs(t, state, k1, *args, diagnostics)
-            counters[C_RHS] += 1
+            t = _step_over(t, stop, kind, state, k1, args, diagnostics, counters, stops)
             continue
-        if stop - t <= h * (1.0 + 1e-9):
-            h = stop - t
-            landing = True
-            if kind != STOP_EXACT:
-                h -= MARGIN
-        elif stop - t < 1.5 * h:
-            h = 0.5 * (stop - t)  # two even steps rather than a long and a tiny one
-        matrices = 0.0
-        if refresh:
-            for a in range(axle_authority.size):
-                authority_at_update[a] = axle_authority[a]
-            for w in range(n_wheels):
-                saturated_at_update[w] = _on_limit(
-                    diagnostics[w, D_TORQUE_REFERENCE], torque_limit
-                )
-            compute_jacobian(t, state, k1, args, blocks, counters, diagnostics)
-            matrices = 1.0
-            control[A_JACOBIAN_TIME] = t
-            control[A_FORCE_JACOBIAN] = 0.0
-            factor_blocks(gamma * h, blocks, counters)
-            control[A_FACTOR_STEP] = h
-        else:
-            factor_step = control[A_FACTOR_STEP]
-            if h > settings[P_REFACTOR_UP] * factor_step or (
-                h < settings[P_REFACTOR_DOWN] * factor_step and not landing
-            ):
-                factor_blocks(gamma * h, blocks, counters)
-                matrices = 2.0
-                control[A_FACTOR_STEP] = h
+        h, landing = _step_to_stop(t, min(control[A_STEP], settings[P_MAX_STEP]), stop, kind)
         # -- one step (W = (h_f / h) J: the factorised matrices serve any h near h_f) --------
-        gamma_h = gamma * h
-        for i in range(n_stages):
-            f = k1
-            if i > 0:
-                for k in range(n):
-                    point = state[k]
-                    for j in range(i):
-                        point += stage_a[i, j] * stages[j, k]
-                    stage[k] = point
-                rhs(t + stage_time[i] * h, stage, k_stage, *args, diag_stage)
-                counters[C_RHS] += 1
-                f = k_stage
-            u = stages[i]
-            for k in range(n):
-                value = gamma_h * f[k]
-                for j in range(i):
-                    value += stage_c[i, j] * stages[j, k]
-                u[k] = value
-            solve_blocks(blocks, u)
-        for k in range(n):
-            increment = 0.0
-            estimate = 0.0
-            for j in range(n_stages):
-                increment += stage_m[j] * stages[j, k]
-                estimate += stage_e[j] * stages[j, k]
-            y_new[k] = state[k] + increment
-            error[k] = estimate
+        matrices = _prepare_matrices(t, h, landing, state, k1, args, diagnostics, blocks,
+                                     jacobian, edcs[9], gamma, control, settings, counters)
+        rosenbrock_stages(t, h, state, k1, stage, k_stage, diag_stage, args, stage_a, stage_c,
+                          stage_time, gamma * h, stages, blocks, counters)
+        _embedded_solution(state, stages, stage_m, stage_e, y_new, error)
         if settings[P_FILTER_ERROR] != 0.0:
             # (I − γ h_f W)⁻¹ on the estimate: bounded for the stiff components, where the
             # embedded solution (not L-stable) differs from the L-stable one by O(1)
             solve_blocks(blocks, error)
-        # max norm: a flange impact on one wheel is not averaged away by the other states
-        norm = 0.0
-        worst = -1
-        for k in range(n):
-            scale = atol[k] + rtol[k] * max(abs(state[k]), abs(y_new[k]))
-            ratio = abs(error[k]) / scale
-            if not ratio <= norm:  # also catches NaN
-                norm = ratio if math.isfinite(ratio) else math.inf
-                worst = k
-        if log_count[0] < log.shape[0]:
-            row = log_count[0]
-            log[row, L_TIME] = t
-            log[row, L_STEP] = h
-            log[row, L_NORM] = norm
-            log[row, L_OUTCOME] = 0.0 if norm <= 1.0 else 1.0
-            log[row, L_JACOBIAN] = matrices
-            log[row, L_STOP] = kind + 1.0 if landing else 0.0
-            log[row, L_WORST] = worst
-            log_count[0] += 1
+        norm, worst = error_norm(state, y_new, error, tolerance[0], tolerance[1])
+        _log_attempt(log, log_count, t, h, norm, matrices, kind, landing, worst)
         if not norm <= 1.0:
-            counters[C_REJECTED] += 1
-            factor = 0.25
-            if math.isfinite(norm):
-                factor = max(settings[P_SHRINK_MIN], settings[P_SAFETY] * norm**exponent)
-            control[A_STEP] = h * factor
-            control[A_REJECT_STREAK] += 1.0
-            renew = control[A_REJECT_STREAK] >= settings[P_REJECTIONS_RENEW]
-            if renew and control[A_JACOBIAN_TIME] != t:
-                control[A_FORCE_JACOBIAN] = 1.0
-            if control[A_STEP] < settings[P_MIN_STEP]:
+            if _reject(t, h, norm, exponent, control, settings, counters):
                 return t, record_index, STATUS_STEP_TOO_SMALL
             continue
-        # -- accepted so far: the end point ----------------------------------------------------
-        t_new = t + h
-        if landing:
-            if kind == STOP_EXACT:
-                t_new = stop
-            elif kind == STOP_TIME:
-                t_new = stop + MARGIN
-            else:  # a hair past the discontinuity in position
-                y_new[index_s] = position_stops[position_next[0]] + MARGIN * max(
-                    y_new[index_speed], 0.0
-                )
+        # -- accepted so far: the end point, its records and EDCS samples --------------------
+        t_new = _end_point(t, h, stop, kind, landing, y_new, stops)
         status = rhs(t_new, y_new, k_next, *args, diag_next)
         counters[C_RHS] += 1
         _copy(torque_request, torque_now)
         _copy(wheel_speed, speed_now)
-        # -- records in (t, t_new]: dense output (the authority is the step's) ---------------
-        # (a record instant at t_new itself is taken once the step is accepted, after the
-        # EDCS and the driver have sampled there: as the fixed-step engine records a step's
-        # start after its controllers' updates)
         records_before = record_index
-        span = t_new - t
-        record_at_end = False
-        while record_index < n_records:
-            t_record = record_index * interval
-            if t_record > t_new + 1e-12:
-                break
-            if t_record >= t_new - 1e-12 or span <= 0.0:
-                record_at_end = True
-                break
-            row = record_index - record_base
-            if row >= n_rows:
-                return t, record_index, STATUS_RECORDS_FULL
-            theta = min(1.0, max(0.0, (t_record - t) / span))
-            _interpolate(theta, span, state, k1, y_new, k_next, stage)
-            rhs(t_record, stage, k_stage, *args, diag_stage)
-            counters[C_RHS] += 1
-            _record(row, t_record, stage, diag_stage, bogie_authority, record_time,
-                    record_state, record_diag, record_authority, record_driver,
-                    driver_state, recorded_driver)
-            record_index += 1
-        moved = False
-        if edcs_on and sampling[1][0] * sample_time <= t_new + TIME_EPS:
-            samples = int(math.floor(t_new / sample_time + 1e-9)) - sampling[1][0] + 1
-            _edcs_snapshot(edcs, sampling, samples)
-            inside, moved = _edcs_samples(t, t_new, torque_now, speed_now, edcs, sampling,
-                                          bogie_authority, sample_time)
-            if inside >= 0.0:
-                _edcs_restore(edcs, sampling, bogie_authority)
-                record_index = records_before
-                control[A_EDCS_STOP] = inside
-                counters[C_EDCS_REDOS] += 1
-                if log_count[0] > 0 and log_count[0] <= log.shape[0]:
-                    log[log_count[0] - 1, L_OUTCOME] = 2.0
-                continue
+        record_index, record_at_end, full = _dense_records(
+            t, t_new, record_index, n_records, interval, state, k1, y_new, k_next, stage,
+            k_stage, diag_stage, args, counters, bogie_authority, output,
+        )
+        if full:
+            return t, record_index, STATUS_RECORDS_FULL
+        redo, moved = _edcs_in_step(t, t_new, torque_now, speed_now, edcs_on, edcs, sampling,
+                                    bogie_authority, sample_time, control, counters, log,
+                                    log_count)
+        if redo:
+            record_index = records_before
+            continue
         # -- accepted ------------------------------------------------------------------------
-        for k in range(n):
-            state[k] = y_new[k]
+        _copy(y_new, state)
         t = t_new
         k1, k_next = k_next, k1
         diagnostics, diag_next = diag_next, diagnostics
-        if driver_on and _driver_samples(t, state, driver, control, settings):
-            moved = True  # a new driver torque (or the state set to rest) from t on
-        if moved:  # the right-hand side changed at t: the next step starts from the new one
-            rhs(t, state, k1, *args, diagnostics)
-            counters[C_RHS] += 1
-            _copy(torque_request, torque_now)
-            _copy(wheel_speed, speed_now)
-        if record_at_end:
-            row = record_index - record_base
-            if row >= n_rows:
-                return t, record_index, STATUS_RECORDS_FULL
-            _record(row, t, state, diagnostics, bogie_authority, record_time, record_state,
-                    record_diag, record_authority, record_driver, driver_state,
-                    recorded_driver)
-            record_index += 1
-        _copy(torque_now, torque_prev)
-        _copy(speed_now, speed_prev)
-        _pass_stops(t, state, stops)
-        counters[C_ACCEPTED] += 1
-        if landing:
-            counters[C_LANDINGS] += 1
-        if h < control[A_MIN_STEP]:
-            control[A_MIN_STEP] = h
-        if h > control[A_MAX_STEP]:
-            control[A_MAX_STEP] = h
-        if not landing and h < control[A_MIN_FREE_STEP]:
-            control[A_MIN_FREE_STEP] = h
-        growth = settings[P_GROWTH_MAX] if control[A_REJECT_STREAK] == 0.0 else 1.0
-        factor = growth
-        if norm > 0.0:
-            factor = min(growth, max(settings[P_SHRINK_MIN],
-                                     settings[P_SAFETY] * norm**exponent))
-        if factor > 1.0 and factor < settings[P_HOLD_GROWTH]:
-            factor = 1.0
-        if not (landing and h < control[A_STEP]):
-            control[A_STEP] = h * factor  # a step shortened to a stop keeps the proposal
-        control[A_REJECT_STREAK] = 0.0
+        record_index, full = _at_accepted_end(
+            t, state, k1, args, diagnostics, counters, moved, record_at_end, record_index,
+            driver, sampling, signals, bogie_authority, output, stops, control, settings,
+        )
+        if full:
+            return t, record_index, STATUS_RECORDS_FULL
+        _accepted(h, norm, landing, exponent, control, settings, counters)
         # -- derailment criterion: Y/Q over the distance run ---------------------------------
-        travelled = abs(state[speed_index]) * h
-        for w in range(n_wheels):
-            vertical = diagnostics[w, 2]
-            side = -1.0 if w % 2 == 0 else 1.0  # + when the rail pushes towards the centre
-            quotient = side * diagnostics[w, 1] / vertical if vertical > 1.0 else 0.0
-            if quotient > yq_limit:
-                above[w] += travelled
-                if above[w] >= yq_distance:
-                    return t, record_index, 3
-            else:
-                above[w] = 0.0
+        if derailed(diagnostics, safety, abs(state[safety[3]]) * h):
+            return t, record_index, 3
         if status != 0:
             return t, record_index, status
     return t, record_index, 0

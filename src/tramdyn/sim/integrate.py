@@ -69,6 +69,20 @@ JACOBIAN_STEP_FLOOR = 1e-2
 AUTHORITY_CHANGE = 0.25
 
 
+def ros34pw2_gamma() -> np.ndarray:
+    """The matrix Γ (γ_ij, lower triangular, γ on the diagonal) of ROS34PW2 (Rang and
+    Angermann 2005), which the stages and the embedded solution both transform with."""
+    gamma = 0.435866521508459
+    big_gamma = np.diag(np.full(4, gamma))
+    big_gamma[1, 0] = -0.871733043016918
+    big_gamma[2, 0] = -0.903380570130441
+    big_gamma[2, 1] = 0.0541806723880953
+    big_gamma[3, 0] = 0.242123807060953
+    big_gamma[3, 1] = -1.22325058390451
+    big_gamma[3, 2] = 0.545260255335102
+    return big_gamma
+
+
 def rosenbrock_tableau(name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
     """(a, C, m, stage time fractions, γ) of a Rosenbrock-W method in transformed variables.
 
@@ -103,13 +117,7 @@ def rosenbrock_tableau(name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, n
         alpha[2, 0] = 0.844570600153694
         alpha[2, 1] = -0.112990642364842
         alpha[3, 2] = 1.0
-        big_gamma = np.diag(np.full(4, gamma))
-        big_gamma[1, 0] = -0.871733043016918
-        big_gamma[2, 0] = -0.903380570130441
-        big_gamma[2, 1] = 0.0541806723880953
-        big_gamma[3, 0] = 0.242123807060953
-        big_gamma[3, 1] = -1.22325058390451
-        big_gamma[3, 2] = 0.545260255335102
+        big_gamma = ros34pw2_gamma()
         b = np.array([0.242123807060953, -1.22325058390451, 1.54526025533510, 0.435866521508459])
         inverse = np.linalg.inv(big_gamma)
         a = alpha @ inverse
@@ -131,6 +139,30 @@ C_EDCS_REDOS = 7  #: steps redone to end on an EDCS sample where the authority m
 N_COUNTERS = 8
 
 
+@kernel(inline=True)
+def _pivot_row(matrix, n, k, pivots):
+    """Partial pivoting at column k of ``matrix[:n, :n]``: the row of the largest entry on or
+    below the diagonal swapped into row k, its index into ``pivots[k]``.
+
+    Returns False for a zero pivot (a singular matrix).
+    """
+    best = k
+    largest = abs(matrix[k, k])
+    for i in range(k + 1, n):
+        if abs(matrix[i, k]) > largest:
+            largest = abs(matrix[i, k])
+            best = i
+    pivots[k] = best
+    if largest == 0.0:
+        return False
+    if best != k:
+        for j in range(n):
+            swap = matrix[k, j]
+            matrix[k, j] = matrix[best, j]
+            matrix[best, j] = swap
+    return True
+
+
 @kernel
 def lu_factor(matrix, n, pivots):
     """LU factorisation with partial pivoting of ``matrix[:n, :n]`` in place.
@@ -138,20 +170,8 @@ def lu_factor(matrix, n, pivots):
     Returns False for a singular matrix (a zero pivot).
     """
     for k in range(n):
-        best = k
-        largest = abs(matrix[k, k])
-        for i in range(k + 1, n):
-            if abs(matrix[i, k]) > largest:
-                largest = abs(matrix[i, k])
-                best = i
-        pivots[k] = best
-        if largest == 0.0:
+        if not _pivot_row(matrix, n, k, pivots):
             return False
-        if best != k:
-            for j in range(n):
-                swap = matrix[k, j]
-                matrix[k, j] = matrix[best, j]
-                matrix[best, j] = swap
         inverse = 1.0 / matrix[k, k]
         for i in range(k + 1, n):
             factor = matrix[i, k] * inverse
@@ -169,20 +189,8 @@ def invert_in_place(matrix, n, pivots):
     Returns False for a singular matrix (a zero pivot; the matrix is then left part-reduced).
     """
     for k in range(n):
-        best = k
-        largest = abs(matrix[k, k])
-        for i in range(k + 1, n):
-            if abs(matrix[i, k]) > largest:
-                largest = abs(matrix[i, k])
-                best = i
-        pivots[k] = best
-        if largest == 0.0:
+        if not _pivot_row(matrix, n, k, pivots):
             return False
-        if best != k:
-            for j in range(n):
-                swap = matrix[k, j]
-                matrix[k, j] = matrix[best, j]
-                matrix[best, j] = swap
         inverse = 1.0 / matrix[k, k]
         matrix[k, k] = 1.0
         for j in range(n):
@@ -472,6 +480,158 @@ def _on_limit(torque_reference, torque_limit):
     return 1.0 if abs(torque_reference) >= torque_limit else 0.0
 
 
+@kernel
+def drive_loops_changed(axle_authority, authority_at_update, diagnostics, saturated_at_update,
+                        torque_limit, check_authority):
+    """True when the Jacobian blocks no longer fit the drives' loops: an axle's shaft authority
+    moved by more than ``AUTHORITY_CHANGE`` since the last update (looked at with
+    ``check_authority``), or a wheel's torque reference came off (or went onto) its limit.
+
+    Coming off the limit switches the electric shaft's loop gain on: renewing then is a matter
+    of stability. Renewing on going onto it too keeps W's gain from outliving the shaft's (B4
+    at tare, fixed 0.5 ms: −3.9 % frictional energy without it).
+    """
+    changed = False
+    if check_authority:
+        for a in range(axle_authority.size):
+            if abs(axle_authority[a] - authority_at_update[a]) > AUTHORITY_CHANGE:
+                changed = True
+    for w in range(diagnostics.shape[0]):
+        if _on_limit(diagnostics[w, D_TORQUE_REFERENCE], torque_limit) != (
+            saturated_at_update[w]
+        ):
+            changed = True
+    return changed
+
+
+@kernel
+def note_drive_loops(axle_authority, authority_at_update, diagnostics, saturated_at_update,
+                     torque_limit):
+    """Keep the shaft authorities and the references' limit flags of a Jacobian update (for
+    :func:`drive_loops_changed`)."""
+    for a in range(axle_authority.size):
+        authority_at_update[a] = axle_authority[a]
+    for w in range(diagnostics.shape[0]):
+        saturated_at_update[w] = _on_limit(diagnostics[w, D_TORQUE_REFERENCE], torque_limit)
+
+
+@kernel
+def rosenbrock_stages(t, h, state, k1, stage, k_stage, diagnostics, args, stage_a, stage_c,
+                      stage_time, gamma_h, stages, blocks, counters):
+    """The transformed stages u_i of a Rosenbrock-W step of size h into ``stages`` (see
+    :func:`rosenbrock_tableau`): (I − γ h W) u_i = γ h f(t + α_i h, y + Σ_j a_ij u_j) +
+    Σ_j C_ij u_j, with ``k1`` = f(t, state), ``gamma_h`` = γ h and the factorised blocks.
+    ``stage``, ``k_stage`` and ``diagnostics`` receive the stage points' state, derivative and
+    diagnostics."""
+    n = state.size
+    for i in range(stage_a.shape[0]):
+        f = k1
+        if i > 0:
+            for k in range(n):
+                point = state[k]
+                for j in range(i):
+                    point += stage_a[i, j] * stages[j, k]
+                stage[k] = point
+            rhs(t + stage_time[i] * h, stage, k_stage, *args, diagnostics)
+            counters[C_RHS] += 1
+            f = k_stage
+        u = stages[i]
+        for k in range(n):
+            value = gamma_h * f[k]
+            for j in range(i):
+                value += stage_c[i, j] * stages[j, k]
+            u[k] = value
+        solve_blocks(blocks, u)
+
+
+@kernel
+def derailed(diagnostics, safety, travelled):
+    """The derailment criterion after a distance ``travelled`` [m]: True when a wheel's Y/Q
+    has stayed above the limit over the distance of ``safety`` (see :func:`run_chunk`)."""
+    yq_limit, yq_distance, above, _ = safety
+    for w in range(diagnostics.shape[0]):
+        vertical = diagnostics[w, 2]
+        side = -1.0 if w % 2 == 0 else 1.0  # + when the rail pushes towards the centre
+        quotient = side * diagnostics[w, 1] / vertical if vertical > 1.0 else 0.0
+        if quotient > yq_limit:
+            above[w] += travelled
+            if above[w] >= yq_distance:
+                return True
+        else:
+            above[w] = 0.0
+    return False
+
+
+@kernel
+def record(row, t, state, diagnostics, bogie_authority, records, driver_state,
+           recorded_driver):
+    """One record into row ``row`` of ``records`` = (time, state, diagnostics, authority,
+    driver) (:class:`tramdyn.sim.records.RecordBuffer`); the driver's state entries
+    ``recorded_driver``."""
+    record_time, record_state, record_diag, record_authority, record_driver = records
+    record_time[row] = t
+    for k in range(state.size):
+        record_state[row, k] = state[k]
+    for w in range(diagnostics.shape[0]):
+        for c in range(N_DIAG):
+            record_diag[row, w, c] = diagnostics[w, c]
+    for b in range(bogie_authority.size):
+        record_authority[row, b] = bogie_authority[b]
+    for c in range(recorded_driver.size):
+        record_driver[row, c] = driver_state[recorded_driver[c]]
+
+
+@kernel
+def _driver_step(t, dt, state, driver):
+    """The speed-profile driver at a fixed step's start: it sets the torque program's torque,
+    held over the step; standing at a stop, every velocity (bodies, spins, the speed) is set
+    to zero once and held so (:func:`run_chunk` does not step the state while at_rest is
+    set)."""
+    (_, index_s, index_speed, driver_params, limit_s, limit_v, stop_s, stop_dwell,
+     driver_state, stop_times, program, at_rest, velocity_start) = driver
+    program[A_BASE] = speed_profile_step(
+        t, dt, state[index_s], state[index_speed], driver_params, limit_s, limit_v, stop_s,
+        stop_dwell, driver_state, stop_times,
+    )
+    rest = standing(driver_state, stop_dwell)
+    if rest > 0.0 and at_rest[0] == 0.0:
+        for k in range(velocity_start, index_s):
+            state[k] = 0.0
+        state[index_speed] = 0.0
+    at_rest[0] = rest
+
+
+@kernel
+def _edcs_step(t, dt, state, k1, args, diagnostics, counters, edcs, wheel_speed,
+               torque_request, bogie_authority):
+    """The EDCS logic at a fixed step's start, on the ESCS's torque requests and the wheel
+    speeds of that state; k1 re-evaluated when a bogie's authority moved.
+
+    Returns whether it moved.
+    """
+    (edcs_params, edcs_state, edcs_ring, event_time, event_bogie, event_kind, event_count,
+     trailing_wheels, axle_bogie_index, axle_authority) = edcs
+    edcs_update(
+        t, dt, torque_request, wheel_speed, trailing_wheels, edcs_params, edcs_state, edcs_ring,
+        event_time, event_bogie, event_kind, event_count, axle_bogie_index, axle_authority,
+    )
+    # bogie by bogie (bogie_authority holds the authorities k1 was evaluated with): a sum over
+    # the axles missed two bogies ramping in opposite directions at once (one shaft switching
+    # on while another switches off, both at 10 1/s), which left k1 from the old authorities;
+    # W renewed on such a step then differenced f(new) against f(old), whose O(1/step)
+    # columns blew the drive currents up within a step (line, tram35, edcs: "derailment" at
+    # t = 146.5 s with B1 on and B4 off, seeds 5 and 10)
+    moved = False
+    for b in range(bogie_authority.size):
+        if edcs_state[b, S_AUTHORITY] != bogie_authority[b]:
+            moved = True
+        bogie_authority[b] = edcs_state[b, S_AUTHORITY]
+    if moved:  # the authority moved: the step starts from the new one
+        rhs(t, state, k1, *args, diagnostics)
+        counters[C_RHS] += 1
+    return moved
+
+
 @kernel(inline=True)
 def _start_of_step(
     t, state, dt, k1, args, diagnostics, counters, edcs_on, edcs, wheel_speed, torque_request,
@@ -482,108 +642,84 @@ def _start_of_step(
 
     Returns (status, authority_changed).
     """
-    (driver_on, index_s, index_speed, driver_params, limit_s, limit_v, stop_s, stop_dwell,
-     driver_state, stop_times, program, at_rest, velocity_start) = driver
-    if driver_on:
-        # the speed-profile driver sets the torque program's torque, held over the step
-        program[A_BASE] = speed_profile_step(
-            t, dt, state[index_s], state[index_speed], driver_params, limit_s, limit_v, stop_s,
-            stop_dwell, driver_state, stop_times,
-        )
-        rest = standing(driver_state, stop_dwell)
-        if rest > 0.0 and at_rest[0] == 0.0:
-            # standing at a stop: every velocity (bodies, spins, the speed) to zero, held so
-            # (run_chunk does not step the state while at_rest is set)
-            for k in range(velocity_start, index_s):
-                state[k] = 0.0
-            state[index_speed] = 0.0
-        at_rest[0] = rest
+    if driver[0]:
+        _driver_step(t, dt, state, driver)
     status = rhs(t, state, k1, *args, diagnostics)
     counters[C_RHS] += 1
     if status != 0:
         return status, False
-    yq_limit, yq_distance, above, speed_index = safety
-    travelled = abs(state[speed_index]) * dt
-    for w in range(diagnostics.shape[0]):
-        vertical = diagnostics[w, 2]
-        side = -1.0 if w % 2 == 0 else 1.0  # + when the rail pushes towards the centre
-        quotient = side * diagnostics[w, 1] / vertical if vertical > 1.0 else 0.0
-        if quotient > yq_limit:
-            above[w] += travelled
-            if above[w] >= yq_distance:
-                return 3, False
-        else:
-            above[w] = 0.0
+    if derailed(diagnostics, safety, abs(state[safety[3]]) * dt):
+        return 3, False
     changed = False
     if edcs_on:
-        (
-            edcs_params,
-            edcs_state,
-            edcs_ring,
-            event_time,
-            event_bogie,
-            event_kind,
-            event_count,
-            trailing_wheels,
-            axle_bogie_index,
-            axle_authority,
-        ) = edcs
-        edcs_update(
-            t, dt, torque_request, wheel_speed, trailing_wheels, edcs_params,
-            edcs_state, edcs_ring, event_time, event_bogie, event_kind, event_count,
-            axle_bogie_index, axle_authority,
-        )
-        # bogie by bogie (bogie_authority holds the authorities k1 was evaluated with): a sum
-        # over the axles missed two bogies ramping in opposite directions at once (one shaft
-        # switching on while another switches off, both at 10 1/s), which left k1 from the old
-        # authorities; W renewed on such a step then differenced f(new) against f(old), whose
-        # O(1/step) columns blew the drive currents up within a step (line, tram35, edcs:
-        # "derailment" at t = 146.5 s with B1 on and B4 off, seeds 5 and 10)
-        moved = False
-        for b in range(bogie_authority.size):
-            if edcs_state[b, S_AUTHORITY] != bogie_authority[b]:
-                moved = True
-            bogie_authority[b] = edcs_state[b, S_AUTHORITY]
-        if moved:  # the authority moved: the step starts from the new one
-            rhs(t, state, k1, *args, diagnostics)
-            counters[C_RHS] += 1
-            changed = True
+        changed = _edcs_step(t, dt, state, k1, args, diagnostics, counters, edcs, wheel_speed,
+                             torque_request, bogie_authority)
     return 0, changed
+
+
+@kernel
+def _rosenbrock_step(t, dt, state, k1, k2, stage, diagnostics, args, blocks, jacobian,
+                     tableau, axle_authority, authority_changed, counters):
+    """One fixed Rosenbrock-W step from (t, state), k1 = f(t, state), in place; the blocks
+    renewed first when due (every ``jacobian[0]`` steps, or the drives' loops changed).
+
+    Returns whether the new state is finite.
+    """
+    refresh_every, since_update, authority_at_update, saturated_at_update, torque_limit = jacobian
+    stage_a, stage_c, stage_m, stage_time, gamma, stages = tableau
+    n = state.size
+    refresh = since_update[0] >= refresh_every
+    if drive_loops_changed(axle_authority, authority_at_update, diagnostics,
+                           saturated_at_update, torque_limit, authority_changed):
+        refresh = True
+    if refresh:
+        note_drive_loops(axle_authority, authority_at_update, diagnostics, saturated_at_update,
+                         torque_limit)
+        update_blocks(t, state, k1, gamma * dt, args, blocks, counters, diagnostics)
+        since_update[0] = 0
+    since_update[0] += 1
+    rosenbrock_stages(t, dt, state, k1, stage, k2, diagnostics, args, stage_a, stage_c,
+                      stage_time, gamma * dt, stages, blocks, counters)
+    finite = True
+    for k in range(n):
+        for j in range(stage_m.size):
+            state[k] += stage_m[j] * stages[j, k]
+        if not math.isfinite(state[k]):
+            finite = False
+    return finite
+
+
+@kernel
+def _rk4_step(t, dt, state, k1, k2, k3, k4, stage, args, diagnostics, counters):
+    """One classical RK4 step from (t, state), k1 = f(t, state), in place.
+
+    Returns whether the new state is finite.
+    """
+    n = state.size
+    for k in range(n):
+        stage[k] = state[k] + 0.5 * dt * k1[k]
+    rhs(t + 0.5 * dt, stage, k2, *args, diagnostics)
+    for k in range(n):
+        stage[k] = state[k] + 0.5 * dt * k2[k]
+    rhs(t + 0.5 * dt, stage, k3, *args, diagnostics)
+    for k in range(n):
+        stage[k] = state[k] + dt * k3[k]
+    rhs(t + dt, stage, k4, *args, diagnostics)
+    counters[C_RHS] += 3
+    finite = True
+    for k in range(n):
+        state[k] += dt / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
+        if not math.isfinite(state[k]):
+            finite = False
+    return finite
 
 
 @kernel(entry=True)
 def run_chunk(
-    method,
-    t,
-    state,
-    dt,
-    n_steps,
-    record_every,
-    step_counter,
-    record_index,
-    record_time,
-    record_state,
-    record_diag,
-    record_authority,
-    args,
-    k1,
-    k2,
-    k3,
-    k4,
-    stage,
-    diagnostics,
-    edcs_on,
-    edcs,
-    wheel_speed,
-    torque_request,
-    bogie_authority,
-    safety,
-    blocks,
-    jacobian,
-    tableau,
-    counters,
-    driver,
-    record_driver,
+    method, t, state, dt, n_steps, record_every, step_counter,
+    record_index, record_time, record_state, record_diag, record_authority,
+    args, k1, k2, k3, k4, stage, diagnostics, edcs_on, edcs, wheel_speed, torque_request,
+    bogie_authority, safety, blocks, jacobian, tableau, counters, driver, record_driver,
     recorded_driver,
 ):
     """Advance ``n_steps`` steps of ``method`` from (t, state) in place; record every
@@ -616,12 +752,8 @@ def run_chunk(
     limit of the references), ``tableau`` = (a, C, m, stage time fractions, γ,
     stage storage (stages × states)) of :func:`rosenbrock_tableau`.
     """
-    n = state.size
     status = 0
-    refresh_every, since_update, authority_at_update, saturated_at_update, torque_limit = jacobian
-    axle_authority = edcs[9]
-    stage_a, stage_c, stage_m, stage_time, gamma, stages = tableau
-    n_stages = stage_m.size
+    records = (record_time, record_state, record_diag, record_authority, record_driver)
     for _ in range(n_steps):
         status, authority_changed = _start_of_step(
             t, state, dt, k1, args, diagnostics, counters, edcs_on, edcs, wheel_speed,
@@ -630,88 +762,19 @@ def run_chunk(
         if status != 0:
             return t, step_counter, record_index, status
         if step_counter % record_every == 0 and record_index < record_time.size:
-            record_time[record_index] = t
-            for k in range(n):
-                record_state[record_index, k] = state[k]
-            for w in range(diagnostics.shape[0]):
-                for c in range(N_DIAG):
-                    record_diag[record_index, w, c] = diagnostics[w, c]
-            for b in range(bogie_authority.size):
-                record_authority[record_index, b] = bogie_authority[b]
-            driver_state = driver[8]
-            for c in range(recorded_driver.size):
-                record_driver[record_index, c] = driver_state[recorded_driver[c]]
+            record(record_index, t, state, diagnostics, bogie_authority, records, driver[8],
+                   recorded_driver)
             record_index += 1
         if driver[11][0] > 0.0:  # standing at a stop: the state is held
             t += dt
             step_counter += 1
-            since_update[0] = refresh_every  # the first step after it renews W
+            jacobian[1][0] = jacobian[0]  # the first step after it renews W
             continue
         if method == METHOD_ROSENBROCK:
-            refresh = since_update[0] >= refresh_every
-            if authority_changed:
-                for a in range(axle_authority.size):
-                    if abs(axle_authority[a] - authority_at_update[a]) > AUTHORITY_CHANGE:
-                        refresh = True
-            # a reference coming off (or going onto) its limit switches the electric shaft's
-            # loop gain on (off): renew the blocks at once. Only on coming off is a matter of
-            # stability; renewing on going onto it too keeps W's gain from outliving the
-            # shaft's (B4 at tare, 0.5 ms: -3.9 % frictional energy without it)
-            for w in range(diagnostics.shape[0]):
-                if _on_limit(diagnostics[w, D_TORQUE_REFERENCE], torque_limit) != (
-                    saturated_at_update[w]
-                ):
-                    refresh = True
-            if refresh:
-                for a in range(axle_authority.size):
-                    authority_at_update[a] = axle_authority[a]
-                for w in range(diagnostics.shape[0]):
-                    saturated_at_update[w] = _on_limit(
-                        diagnostics[w, D_TORQUE_REFERENCE], torque_limit
-                    )
-                update_blocks(t, state, k1, gamma * dt, args, blocks, counters, diagnostics)
-                since_update[0] = 0
-            since_update[0] += 1
-            for i in range(n_stages):
-                f = k1
-                if i > 0:
-                    for k in range(n):
-                        point = state[k]
-                        for j in range(i):
-                            point += stage_a[i, j] * stages[j, k]
-                        stage[k] = point
-                    rhs(t + stage_time[i] * dt, stage, k2, *args, diagnostics)
-                    counters[C_RHS] += 1
-                    f = k2
-                u = stages[i]
-                for k in range(n):
-                    value = gamma * dt * f[k]
-                    for j in range(i):
-                        value += stage_c[i, j] * stages[j, k]
-                    u[k] = value
-                solve_blocks(blocks, u)
-            finite = True
-            for k in range(n):
-                for j in range(n_stages):
-                    state[k] += stage_m[j] * stages[j, k]
-                if not math.isfinite(state[k]):
-                    finite = False
+            finite = _rosenbrock_step(t, dt, state, k1, k2, stage, diagnostics, args, blocks,
+                                      jacobian, tableau, edcs[9], authority_changed, counters)
         else:
-            for k in range(n):
-                stage[k] = state[k] + 0.5 * dt * k1[k]
-            rhs(t + 0.5 * dt, stage, k2, *args, diagnostics)
-            for k in range(n):
-                stage[k] = state[k] + 0.5 * dt * k2[k]
-            rhs(t + 0.5 * dt, stage, k3, *args, diagnostics)
-            for k in range(n):
-                stage[k] = state[k] + dt * k3[k]
-            rhs(t + dt, stage, k4, *args, diagnostics)
-            counters[C_RHS] += 3
-            finite = True
-            for k in range(n):
-                state[k] += dt / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
-                if not math.isfinite(state[k]):
-                    finite = False
+            finite = _rk4_step(t, dt, state, k1, k2, k3, k4, stage, args, diagnostics, counters)
         t += dt
         step_counter += 1
         if not finite:
