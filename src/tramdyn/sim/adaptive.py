@@ -434,6 +434,13 @@ def _driver_samples(t, state, driver, control, settings):
     return changed
 
 
+# The parts of run_adaptive's step that call the right-hand side (directly or through the
+# Jacobian) are inlined into it by numba (``inline=True``); the others are plain kernels. numba
+# links every callee's module into its caller's library and optimises and generates the
+# machine code of the whole again: as separate kernels each part calling rhs did so for rhs
+# and all its callees, which raised the cold compile of the first run by a third
+# (bench/bench_cold_start.py: 44.8 s CPU in the compile probe against 32.8 s before the
+# split). The small parts cost about 0.1 s each as kernels of their own.
 @kernel
 def _take_record(t, record_index, state, diagnostics, bogie_authority, output):
     """Record number ``record_index`` at t, into row record_index − record_base of the
@@ -451,7 +458,7 @@ def _take_record(t, record_index, state, diagnostics, bogie_authority, output):
     return record_index + 1, False
 
 
-@kernel
+@kernel(inline=True)
 def _edcs_at_start(t, state, k1, args, diagnostics, counters, edcs_on, edcs, sampling,
                    bogie_authority, signals, sample_time):
     """The EDCS samples up to the start of a run (t = 0), on the signals of this state (k1
@@ -471,7 +478,7 @@ def _edcs_at_start(t, state, k1, args, diagnostics, counters, edcs_on, edcs, sam
     _copy(wheel_speed, speed_prev)
 
 
-@kernel
+@kernel(inline=True)
 def _hold_standing(t, end_stop, record_index, n_records, interval, state, k1, args,
                    diagnostics, counters, edcs_on, edcs, sampling, bogie_authority, signals,
                    output, driver, stops, control, settings):
@@ -516,7 +523,7 @@ def _hold_standing(t, end_stop, record_index, n_records, interval, state, k1, ar
     return t, record_index, status
 
 
-@kernel
+@kernel(inline=True)
 def _step_over(t, stop, kind, state, k1, args, diagnostics, counters, stops):
     """A discontinuity as good as reached (within 2 ``MARGIN``): step over it and start afresh
     a hair behind it (k1 re-evaluated there). Returns the new t."""
@@ -551,7 +558,7 @@ def _step_to_stop(t, h, stop, kind):
     return h, landing
 
 
-@kernel
+@kernel(inline=True)
 def _prepare_matrices(t, h, landing, state, k1, args, diagnostics, blocks, jacobian,
                       axle_authority, gamma, control, settings, counters):
     """The factorised matrices (I − γ h W) for a step of size h from t: a new Jacobian when
@@ -668,7 +675,7 @@ def _end_point(t, h, stop, kind, landing, y_new, stops):
     return t_new
 
 
-@kernel
+@kernel(inline=True)
 def _dense_records(t, t_new, record_index, n_records, interval, state, k1, y_new, k_next,
                    stage, k_stage, diag_stage, args, counters, bogie_authority, output):
     """The records at the instants in (t, t_new) by dense output (the cubic Hermite
@@ -722,7 +729,7 @@ def _edcs_in_step(t, t_new, torque_now, speed_now, edcs_on, edcs, sampling, bogi
     return False, moved
 
 
-@kernel
+@kernel(inline=True)
 def _at_accepted_end(t, state, k1, args, diagnostics, counters, moved, record_at_end,
                      record_index, driver, sampling, signals, bogie_authority, output, stops,
                      control, settings):

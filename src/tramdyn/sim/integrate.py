@@ -234,7 +234,7 @@ def lu_solve(lu, n, pivots, x):
         x[i] = total / lu[i, i]
 
 
-@kernel
+@kernel(inline=True)
 def compute_jacobian(t, state, f0, args, blocks, counters, diagnostics0):
     """Forward-difference Jacobian blocks at (t, state), with f0 = f(t, state), kept raw in
     ``blocks`` for :func:`factor_blocks` (which scales them by γ h for a step h and inverts).
@@ -515,7 +515,7 @@ def note_drive_loops(axle_authority, authority_at_update, diagnostics, saturated
         saturated_at_update[w] = _on_limit(diagnostics[w, D_TORQUE_REFERENCE], torque_limit)
 
 
-@kernel
+@kernel(inline=True)
 def rosenbrock_stages(t, h, state, k1, stage, k_stage, diagnostics, args, stage_a, stage_c,
                       stage_time, gamma_h, stages, blocks, counters):
     """The transformed stages u_i of a Rosenbrock-W step of size h into ``stages`` (see
@@ -601,7 +601,7 @@ def _driver_step(t, dt, state, driver):
     at_rest[0] = rest
 
 
-@kernel
+@kernel(inline=True)
 def _edcs_step(t, dt, state, k1, args, diagnostics, counters, edcs, wheel_speed,
                torque_request, bogie_authority):
     """The EDCS logic at a fixed step's start, on the ESCS's torque requests and the wheel
@@ -657,7 +657,7 @@ def _start_of_step(
     return 0, changed
 
 
-@kernel
+@kernel(inline=True)
 def _rosenbrock_step(t, dt, state, k1, k2, stage, diagnostics, args, blocks, jacobian,
                      tableau, axle_authority, authority_changed, counters):
     """One fixed Rosenbrock-W step from (t, state), k1 = f(t, state), in place; the blocks
@@ -689,7 +689,7 @@ def _rosenbrock_step(t, dt, state, k1, k2, stage, diagnostics, args, blocks, jac
     return finite
 
 
-@kernel
+@kernel(inline=True)
 def _rk4_step(t, dt, state, k1, k2, k3, k4, stage, args, diagnostics, counters):
     """One classical RK4 step from (t, state), k1 = f(t, state), in place.
 
