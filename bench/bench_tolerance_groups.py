@@ -6,6 +6,7 @@ Run (from the repository root, with the project's environment):
     python bench/bench_tolerance_groups.py --label default
     python bench/bench_tolerance_groups.py --label roll5e-4 \\
         --set solver.atol.axle_roll_velocities=5e-4 --cases t1,t2,t3
+    python bench/bench_tolerance_groups.py --label rms --controller norm=1
     python bench/bench_tolerance_groups.py --summary
 
 Cases: ``tram35`` and ``module-a`` (``edcs``, 15 s), ``t1`` ... ``t20`` (``tangent``, IRWs, 10 s,
@@ -91,8 +92,10 @@ def limiting_groups(sim) -> dict[str, float]:
     return {name: n / total for name, n in counts.most_common() if n / total >= 0.001}
 
 
-def measure(short: str, overrides: list[str]) -> dict:
+def measure(short: str, overrides: list[str], controller: dict | None = None) -> dict:
     import numpy as np
+
+    from tramdyn.sim.adaptive import CONTROLLER
 
     from bench.performance.accuracy import reference_metrics
     from bench.performance.common import (
@@ -111,8 +114,14 @@ def measure(short: str, overrides: list[str]) -> dict:
                                     reference_cache=cache)
     reference = reference_metrics(vehicle, None, duration, options, preset, extra)
     _, sim, _ = build([*overrides_for(vehicle, None, duration, None), *extra, *overrides], preset)
+    saved = dict(CONTROLLER)
+    CONTROLLER.update(controller or {})  # copied into the run's settings array
     sim.step_log = np.zeros((int(60000 * duration), N_LOG))
-    data = timed_run(sim)
+    try:
+        data = timed_run(sim)
+    finally:
+        CONTROLLER.clear()
+        CONTROLLER.update(saved)
     metrics = run_metrics(data)
     errors = relative_errors(metrics, reference["reference"]["metrics"])
     attrs = data.attrs
@@ -120,7 +129,8 @@ def measure(short: str, overrides: list[str]) -> dict:
     log = sim.step_log[: sim._step_log_count[0]]
     accepted = log[log[:, L_OUTCOME] == 0.0]
     return {
-        "overrides": overrides, "status": str(attrs["status"]), "simulated_s": simulated,
+        "overrides": overrides, "controller": controller or {}, "status": str(attrs["status"]),
+        "simulated_s": simulated,
         "n_accepted": int(attrs["n_accepted"]), "n_rejected": int(attrs["n_rejected"]),
         "n_rhs": int(attrs["n_rhs"]), "n_jacobians": int(attrs["n_jacobians"]),
         "n_factorizations": int(attrs["n_factorizations"]),
@@ -170,6 +180,8 @@ def main(argv: list[str] | None = None) -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--label", help="name of the candidate in the JSON")
     p.add_argument("--set", action="append", default=[], help="scenario override (repeat)")
+    p.add_argument("--controller", action="append", default=[],
+                   help="KEY=VALUE of tramdyn.sim.adaptive.CONTROLLER for this candidate (repeat)")
     p.add_argument("--cases", default="tram35,module-a," + ",".join(f"t{k}" for k in range(1, 11)))
     p.add_argument("--json", type=Path, default=RESULTS)
     p.add_argument("--summary", action="store_true", help="print the JSON's table, run nothing")
@@ -178,8 +190,9 @@ def main(argv: list[str] | None = None) -> None:
     if not options.summary:
         if not options.label:
             p.error("--label is needed to run")
+        controller = {k: float(v) for k, v in (item.split("=") for item in options.controller)}
         for short in options.cases.split(","):
-            row = measure(short, options.set)
+            row = measure(short, options.set, controller)
             results.setdefault(options.label, {})[short] = row
             write_json(options.json, results)
             print(f"{options.label:<16} {short:<9} {row['rhs_per_s']:7.0f} RHS/s, "

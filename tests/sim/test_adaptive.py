@@ -324,3 +324,54 @@ def test_the_axle_velocity_groups_set_the_step_when_tight_and_free_it_when_loose
     assert tight_share > 0.7, tight_share
     assert loose_share < 0.05, loose_share
     assert loose_steps < 0.6 * tight_steps, (loose_steps, tight_steps)
+
+
+# -- the error norm and the step-size controller -----------------------------------------------
+
+
+def _settings(**controller):
+    from tramdyn.sim.adaptive import CONTROLLER, CONTROLLER_SLOTS, N_SETTINGS
+
+    settings = np.zeros(N_SETTINGS)
+    for key, value in {**CONTROLLER, **controller}.items():
+        settings[CONTROLLER_SLOTS[key]] = value
+    return settings
+
+
+def test_the_error_norm_is_the_largest_ratio_or_their_root_mean_square():
+    """Ratios |error| / (atol + rtol max(|y_n|, |y_n+1|)) of 0.5, 2 and 1 (the third state's
+    scale from y_n+1), and a state with atol inf (an energy) left out of both norms, also out
+    of the RMS's count; a NaN there still makes the norm infinite."""
+    from tramdyn.sim.adaptive import _error_norm
+
+    error = np.array([0.5e-3, -2e-3, 3e-3, 1e6])
+    state = np.array([0.0, 0.0, 1.0, 1.0])
+    y_new = np.array([0.0, 0.0, -2.0, 1.0])
+    atol = np.array([1e-3, 1e-3, 1e-3, np.inf])
+    rtol = np.array([0.0, 0.0, 1e-3, 0.0])
+    assert _error_norm(error, state, y_new, atol, rtol, 0.0) == pytest.approx((2.0, 1))
+    norm, worst = _error_norm(error, state, y_new, atol, rtol, 1.0)
+    assert norm == pytest.approx(np.sqrt((0.25 + 4.0 + 1.0) / 3.0)) and worst == 1
+    error[3] = np.nan
+    assert _error_norm(error, state, y_new, atol, rtol, 1.0)[0] == np.inf
+    error[3], error[0] = 0.0, np.nan
+    assert _error_norm(error, state, y_new, atol, rtol, 0.0)[0] == np.inf
+
+
+def test_the_controller_is_the_classical_one_by_default_and_pi_when_asked():
+    """I control: safety · norm^(−1/(q+1)) clipped to [shrink_min, growth]; PI (0.7, 0.4):
+    the previous accepted step's norm enters as previous^(0.4/(q+1)), none after a rejection
+    (previous 0)."""
+    from tramdyn.sim.adaptive import _accepted_factor
+
+    exponent = -0.5  # ROS2's order-1 estimate
+    plain = _settings()
+    assert _accepted_factor(0.25, 0.5, exponent, 2.0, plain) == pytest.approx(0.9 * 2.0)
+    assert _accepted_factor(1e-6, 0.5, exponent, 2.0, plain) == 2.0  # clipped to the growth
+    assert _accepted_factor(0.0, 0.5, exponent, 1.0, plain) == 1.0
+    assert _accepted_factor(0.9, 0.5, exponent, 2.0, plain) == pytest.approx(0.9 / 0.9**0.5)
+    pi = _settings(pi_current=0.7, pi_previous=0.4)
+    assert _accepted_factor(0.5, 0.25, exponent, 2.0, pi) == pytest.approx(
+        0.9 * 0.5 ** (-0.35) * 0.25 ** 0.2
+    )
+    assert _accepted_factor(0.5, 0.0, exponent, 2.0, pi) == pytest.approx(0.9 * 0.5 ** (-0.35))

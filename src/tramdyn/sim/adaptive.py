@@ -127,6 +127,9 @@ CONTROLLER = {
     "shrink_min": 0.2,
     "growth_max": 2.0,
     "hold_growth": 1.2,
+    "norm": 0.0,
+    "pi_current": 1.0,
+    "pi_previous": 0.0,
 }
 #: a step ends this far before a discontinuity and the next starts this far after it [s]
 MARGIN = 1e-9
@@ -149,7 +152,8 @@ A_EDCS_STOP = 7  #: an EDCS sample the next step must end on [s] (−1: none)
 A_MIN_FREE_STEP = 8  #: smallest accepted step that was not shortened to a stop [s]
 A_DRIVER_NEXT = 9  #: index k of the speed-profile driver's next sample, at k · P_DRIVER_TIME
 A_HELD_TIME = 10  #: time the state was held standing at stops [s]
-N_CONTROL = 11
+A_PREVIOUS_NORM = 11  #: error norm of the last accepted step (0: none yet)
+N_CONTROL = 12
 
 # settings array (read only)
 P_MAX_STEP = 0  #: [s]
@@ -166,12 +170,16 @@ P_SHRINK_MIN = 10
 P_GROWTH_MAX = 11
 P_HOLD_GROWTH = 12
 P_DRIVER_TIME = 13  #: sample period of the speed-profile driver [s]
-N_SETTINGS = 14
+P_NORM = 14  #: 0: max norm, 1: root mean square over the states in the norm
+P_PI_CURRENT = 15  #: controller exponent on the step's norm, times 1 / (q + 1)
+P_PI_PREVIOUS = 16  #: controller exponent on the previous accepted step's norm, times 1 / (q + 1)
+N_SETTINGS = 17
 CONTROLLER_SLOTS = {
     "refactor_up": P_REFACTOR_UP, "refactor_down": P_REFACTOR_DOWN,
     "filter_error": P_FILTER_ERROR, "rejections_renew": P_REJECTIONS_RENEW,
     "safety": P_SAFETY, "shrink_min": P_SHRINK_MIN, "growth_max": P_GROWTH_MAX,
-    "hold_growth": P_HOLD_GROWTH,
+    "hold_growth": P_HOLD_GROWTH, "norm": P_NORM, "pi_current": P_PI_CURRENT,
+    "pi_previous": P_PI_PREVIOUS,
 }
 
 # columns of the optional step log (one row per attempt, while it has room)
@@ -234,6 +242,49 @@ def w_scale_stability(scale: float, tableau=None, points: int = 300) -> float:
                 stages.append(value / (1.0 - gamma * w))
             worst = max(worst, abs(1.0 + sum(m[j] * stages[j] for j in range(m.size))))
     return worst
+
+
+@kernel
+def _error_norm(error, state, y_new, atol, rtol, rms):
+    """(norm, index of the largest ratio) of the error estimate: the ratios |error| / (atol +
+    rtol · max(|y_n|, |y_n+1|)) of the states with a finite atol, their maximum (``rms`` 0)
+    or their root mean square (``rms`` 1, Hairer and Wanner, Solving ODEs I, eq. II.4.11).
+    A non-finite ratio gives an infinite norm."""
+    largest = 0.0
+    total = 0.0
+    count = 0
+    worst = -1
+    for k in range(error.size):
+        if not atol[k] < math.inf:
+            if not math.isfinite(error[k]):
+                return math.inf, k
+            continue
+        scale = atol[k] + rtol[k] * max(abs(state[k]), abs(y_new[k]))
+        ratio = abs(error[k]) / scale
+        if not ratio <= largest:  # also catches NaN
+            largest = ratio if math.isfinite(ratio) else math.inf
+            worst = k
+        total += ratio * ratio
+        count += 1
+    if rms == 0.0 or not math.isfinite(largest) or count == 0:
+        return largest, worst
+    return math.sqrt(total / count), worst
+
+
+@kernel
+def _accepted_factor(norm, previous_norm, exponent, growth, settings):
+    """Factor of the next step after an accepted one of error norm ``norm``: safety ·
+    norm^(pi_current · e) · previous^(−pi_previous · e), e = −1 / (q + 1), clipped to
+    [shrink_min, growth]. pi_current 1, pi_previous 0 is the classical (I) controller; 0.7 and
+    0.4 the PI controller of Gustafsson, Lundh and Söderlind (BIT 28, 1988, 270-287), which
+    damps the step-size oscillation of a step limited by stability rather than accuracy. The
+    previous norm is the last accepted step's (none after a rejection: then I control)."""
+    if norm <= 0.0:
+        return growth
+    factor = settings[P_SAFETY] * norm ** (settings[P_PI_CURRENT] * exponent)
+    if settings[P_PI_PREVIOUS] != 0.0 and previous_norm > 0.0:
+        factor *= previous_norm ** (-settings[P_PI_PREVIOUS] * exponent)
+    return min(growth, max(settings[P_SHRINK_MIN], factor))
 
 
 @kernel
@@ -700,15 +751,7 @@ def run_adaptive(
             # (I − γ h_f W)⁻¹ on the estimate: bounded for the stiff components, where the
             # embedded solution (not L-stable) differs from the L-stable one by O(1)
             solve_blocks(blocks, error)
-        # max norm: a flange impact on one wheel is not averaged away by the other states
-        norm = 0.0
-        worst = -1
-        for k in range(n):
-            scale = atol[k] + rtol[k] * max(abs(state[k]), abs(y_new[k]))
-            ratio = abs(error[k]) / scale
-            if not ratio <= norm:  # also catches NaN
-                norm = ratio if math.isfinite(ratio) else math.inf
-                worst = k
+        norm, worst = _error_norm(error, state, y_new, atol, rtol, settings[P_NORM])
         if log_count[0] < log.shape[0]:
             row = log_count[0]
             log[row, L_TIME] = t
@@ -726,6 +769,7 @@ def run_adaptive(
                 factor = max(settings[P_SHRINK_MIN], settings[P_SAFETY] * norm**exponent)
             control[A_STEP] = h * factor
             control[A_REJECT_STREAK] += 1.0
+            control[A_PREVIOUS_NORM] = 0.0  # after a rejection: I control
             renew = control[A_REJECT_STREAK] >= settings[P_REJECTIONS_RENEW]
             if renew and control[A_JACOBIAN_TIME] != t:
                 control[A_FORCE_JACOBIAN] = 1.0
@@ -820,10 +864,8 @@ def run_adaptive(
         if not landing and h < control[A_MIN_FREE_STEP]:
             control[A_MIN_FREE_STEP] = h
         growth = settings[P_GROWTH_MAX] if control[A_REJECT_STREAK] == 0.0 else 1.0
-        factor = growth
-        if norm > 0.0:
-            factor = min(growth, max(settings[P_SHRINK_MIN],
-                                     settings[P_SAFETY] * norm**exponent))
+        factor = _accepted_factor(norm, control[A_PREVIOUS_NORM], exponent, growth, settings)
+        control[A_PREVIOUS_NORM] = norm
         if factor > 1.0 and factor < settings[P_HOLD_GROWTH]:
             factor = 1.0
         if not (landing and h < control[A_STEP]):
