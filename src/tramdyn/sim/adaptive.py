@@ -130,6 +130,7 @@ CONTROLLER = {
     "norm": 0.0,
     "pi_current": 1.0,
     "pi_previous": 0.0,
+    "hold_shrink": 1.0,
 }
 #: a step ends this far before a discontinuity and the next starts this far after it [s]
 MARGIN = 1e-9
@@ -173,13 +174,14 @@ P_DRIVER_TIME = 13  #: sample period of the speed-profile driver [s]
 P_NORM = 14  #: 0: max norm, 1: root mean square over the states in the norm
 P_PI_CURRENT = 15  #: controller exponent on the step's norm, times 1 / (q + 1)
 P_PI_PREVIOUS = 16  #: controller exponent on the previous accepted step's norm, times 1 / (q + 1)
-N_SETTINGS = 17
+P_HOLD_SHRINK = 17
+N_SETTINGS = 18
 CONTROLLER_SLOTS = {
     "refactor_up": P_REFACTOR_UP, "refactor_down": P_REFACTOR_DOWN,
     "filter_error": P_FILTER_ERROR, "rejections_renew": P_REJECTIONS_RENEW,
     "safety": P_SAFETY, "shrink_min": P_SHRINK_MIN, "growth_max": P_GROWTH_MAX,
     "hold_growth": P_HOLD_GROWTH, "norm": P_NORM, "pi_current": P_PI_CURRENT,
-    "pi_previous": P_PI_PREVIOUS,
+    "pi_previous": P_PI_PREVIOUS, "hold_shrink": P_HOLD_SHRINK,
 }
 
 # columns of the optional step log (one row per attempt, while it has room)
@@ -867,6 +869,8 @@ def run_adaptive(
         factor = _accepted_factor(norm, control[A_PREVIOUS_NORM], exponent, growth, settings)
         control[A_PREVIOUS_NORM] = norm
         if factor > 1.0 and factor < settings[P_HOLD_GROWTH]:
+            factor = 1.0
+        if factor < 1.0 and factor >= settings[P_HOLD_SHRINK]:
             factor = 1.0
         if not (landing and h < control[A_STEP]):
             control[A_STEP] = h * factor  # a step shortened to a stop keeps the proposal
