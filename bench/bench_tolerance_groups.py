@@ -92,7 +92,8 @@ def limiting_groups(sim) -> dict[str, float]:
     return {name: n / total for name, n in counts.most_common() if n / total >= 0.001}
 
 
-def measure(short: str, overrides: list[str], controller: dict | None = None) -> dict:
+def measure(short: str, overrides: list[str], controller: dict | None = None,
+            reference_cache: Path | None = None) -> dict:
     import numpy as np
 
     from tramdyn.sim.adaptive import CONTROLLER
@@ -110,6 +111,8 @@ def measure(short: str, overrides: list[str], controller: dict | None = None) ->
 
     vehicle, preset, extra, duration = case(short)
     cache = REFERENCE_CACHE if short in ACCURACY_SECTION_CASES else EXTRA_REFERENCES
+    if reference_cache is not None:  # a model variant: its own references
+        cache = reference_cache
     options = types.SimpleNamespace(refresh_reference=False, reuse_reference=True,
                                     reference_cache=cache)
     reference = reference_metrics(vehicle, None, duration, options, preset, extra)
@@ -184,6 +187,8 @@ def main(argv: list[str] | None = None) -> None:
                    help="KEY=VALUE of tramdyn.sim.adaptive.CONTROLLER for this candidate (repeat)")
     p.add_argument("--cases", default="tram35,module-a," + ",".join(f"t{k}" for k in range(1, 11)))
     p.add_argument("--json", type=Path, default=RESULTS)
+    p.add_argument("--reference-cache", type=Path,
+                   help="references of every case from (and computed into) this file instead")
     p.add_argument("--summary", action="store_true", help="print the JSON's table, run nothing")
     options = p.parse_args(argv)
     results = read_json(options.json)
@@ -192,7 +197,7 @@ def main(argv: list[str] | None = None) -> None:
             p.error("--label is needed to run")
         controller = {k: float(v) for k, v in (item.split("=") for item in options.controller)}
         for short in options.cases.split(","):
-            row = measure(short, options.set, controller)
+            row = measure(short, options.set, controller, options.reference_cache)
             results.setdefault(options.label, {})[short] = row
             write_json(options.json, results)
             print(f"{options.label:<16} {short:<9} {row['rhs_per_s']:7.0f} RHS/s, "

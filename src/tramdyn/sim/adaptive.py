@@ -24,11 +24,13 @@ times tighter), where ROS2's pessimistic order-1 estimate keeps the error within
 
 W and the step size. A step h may use the matrices factorised at h_f: (I − γ h_f J) is
 (I − γ h W) with W = (h_f/h) J, a valid W. The controller's settings (:data:`CONTROLLER`) say
-when that is used; in short every change of the step re-factorises (Gauss-Jordan, about four
-right-hand sides on tram35), steps shortened to a stop excepted.
+when that is used; in short every change of the step re-factorises (Gauss-Jordan, 26 µs on
+tram35, about two right-hand sides: ``bench/profile_adaptive.py``), steps shortened to a stop
+excepted, and an accepted step is never followed by a shorter one (the step shrinks on
+rejections only).
 
-Error norm: max over the states of |est| / (atol + rtol · max(|y_n|, |y_n+1|)), ``est`` the
-estimate filtered through (I − γ h_f W)⁻¹, atol and rtol per state group
+Error norm: max (or, selectable, RMS) over the states of |est| / (atol + rtol · max(|y_n|,
+|y_n+1|)), ``est`` the estimate filtered through (I − γ h_f W)⁻¹, atol and rtol per state group
 (:meth:`tramdyn.sim.simulation.Simulation.tolerance_arrays`); the frictional energies are left
 out (they integrate the other states). A step with norm ≤ 1 is accepted; non-finite states are
 a rejection (a diverging step is retried smaller; below ``min_step`` the run stops, failed).
@@ -112,12 +114,33 @@ ROS34PW2_EMBEDDED = (
 #:   (module-a, ``edcs``), so every change of the step re-factorises (refactor_up and _down at
 #:   1 ± 1e-4) except for steps shortened to end on a stop;
 #: - an increase of the step below ``hold_growth`` is not taken (keeps the factorisation);
+#: - nor is a decrease after an accepted step by a factor of ``hold_shrink`` or more: at 0.9,
+#:   the safety factor, that is every decrease after an accepted step (its norm ≤ 1 gives a
+#:   factor ≥ 0.9), so the step shrinks only on a rejection. Half the re-factorisations were
+#:   such decreases (by < 10 %); measured against 1 (off; bench/bench_tolerance_groups.py,
+#:   labels ``default`` and ``hold-shrink-0.9``): factorisations per simulated second 545 → 233
+#:   on tram35 ``edcs`` (26 µs each: 3.5 % of the stepping), right-hand sides 2 % fewer,
+#:   rejections 585 → 926; frictional energies within 0.035 % (``edcs``) and 0.52 % (IRW
+#:   tangent, seeds 1-10; 0.72 % before), B1's peaks within 1.9 %;
 #: - the error estimate is filtered through (I − γ h_f W)⁻¹ (``filter_error``): ROS2's
 #:   embedded Euler step has R̂(−∞) = 1 − 1/γ = −2.4, so unfiltered its estimate of a stiff
 #:   component is larger than that component itself (Hairer and Wanner, Solving ODEs II,
 #:   section IV.8, filter the estimate of RADAU5 in the same way);
 #: - ``rejections_renew`` rejections in a row renew the Jacobian (a stale W is then suspected);
-#: - the next step is h · clip(safety · norm^(−1/(q+1)), shrink_min, growth_max).
+#: - the next step is h · clip(safety · norm^(−1/(q+1)), shrink_min, growth_max)
+#:   (:func:`_accepted_factor`; ``pi_current`` 1 and ``pi_previous`` 0: the classical
+#:   controller). Gustafsson's PI controller (0.7, 0.4) took 1.8x the steps on tram35 ``edcs``
+#:   (its steady norm is safety^(1/0.15) = 0.50, not 0.81) and still 1.4x with the safety
+#:   raised to 0.969 for the same steady norm: the steps are set by accuracy, not by
+#:   stability (0.7 % rejected), which is what PI control is for;
+#: - ``norm`` 0: the max norm (:func:`_error_norm`), so that a flange impact on one wheel is
+#:   not averaged away by the other states. The RMS norm (1) with the same tolerances took
+#:   2.8x fewer right-hand sides on tram35 ``edcs`` but missed every target (B1 peak 6.2 %,
+#:   IRW tangent energy 12.5 %); with every tolerance divided by 6 (≈ √(N/n), the RMS of n
+#:   equal ratios among N states, n the axles: N/n ≈ 41 on both vehicles) it holds them
+#:   (energy 0.055 %, B1 peak 1.67 %, IRW tangent 1.21 % on seeds 1-10) at 1.26x (tram35),
+#:   1.03x (module-a) and 1.29x (tangent) fewer right-hand sides, spending most of the peak
+#:   and IRW margins: kept selectable, not the default (docs/performance.md).
 CONTROLLER = {
     "refactor_up": 1.0001,
     "refactor_down": 0.9999,
@@ -130,7 +153,7 @@ CONTROLLER = {
     "norm": 0.0,
     "pi_current": 1.0,
     "pi_previous": 0.0,
-    "hold_shrink": 1.0,
+    "hold_shrink": 0.9,
 }
 #: a step ends this far before a discontinuity and the next starts this far after it [s]
 MARGIN = 1e-9
