@@ -375,3 +375,39 @@ def test_the_controller_is_the_classical_one_by_default_and_pi_when_asked():
         0.9 * 0.5 ** (-0.35) * 0.25 ** 0.2
     )
     assert _accepted_factor(0.5, 0.0, exponent, 2.0, pi) == pytest.approx(0.9 * 0.5 ** (-0.35))
+
+
+def _decreases_after_accepted_steps(hold_shrink):
+    """(share of the accepted free steps followed by a shorter attempt, factorisations) of
+    module-a entering the curve, with CONTROLLER["hold_shrink"] at ``hold_shrink``."""
+    from tramdyn.sim.adaptive import CONTROLLER
+
+    saved = dict(CONTROLLER)
+    CONTROLLER["hold_shrink"] = hold_shrink
+    try:
+        sim = build_simulation(load_scenario("edcs", list(CURVE_ENTRY)))
+        sim.step_log = np.zeros((200000, N_LOG))
+        data = sim.run()
+    finally:
+        CONTROLLER.clear()
+        CONTROLLER.update(saved)
+    assert data.attrs["status"] == "ok"
+    log = sim.step_log[: sim._step_log_count[0]]
+    before, after = log[:-1], log[1:]
+    # an accepted step not shortened to a stop, followed by an attempt not shortened either
+    free = (before[:, L_OUTCOME] == 0.0) & (before[:, L_STOP] == 0.0) & (after[:, L_STOP] == 0.0)
+    shorter = after[free, L_STEP] < before[free, L_STEP] * (1.0 - 1e-12)
+    return float(shorter.mean()), int(data.attrs["n_factorizations"])
+
+
+def test_after_an_accepted_step_the_step_shrinks_only_on_a_rejection():
+    """hold_shrink 0.9 (the default, = the safety factor): an accepted step is not followed by
+    a shorter one (what remains are the halvings of a step before a near stop, not marked as
+    landings: measured 0.11 %), and the run re-factorises less often (measured 531 against
+    941); with the band off (1.0) the controller shortens after 24 % of the accepted steps."""
+    held, held_factorisations = _decreases_after_accepted_steps(0.9)
+    free, free_factorisations = _decreases_after_accepted_steps(1.0)
+    assert held < 0.02, held
+    assert free > 0.1, free
+    assert held_factorisations < 0.8 * free_factorisations, (held_factorisations,
+                                                              free_factorisations)
