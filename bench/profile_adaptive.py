@@ -85,7 +85,13 @@ def main() -> None:
     from bench.bench_tolerance_groups import state_groups
     from bench.performance.common import build, overrides_for, timed_run
     from tramdyn.sim.adaptive import (
-        L_JACOBIAN, L_NORM, L_OUTCOME, L_STEP, L_STOP, L_WORST, N_LOG,
+        L_JACOBIAN,
+        L_NORM,
+        L_OUTCOME,
+        L_STEP,
+        L_STOP,
+        L_WORST,
+        N_LOG,
     )
     from tramdyn.sim.integrate import N_COUNTERS, allocate_blocks
     from tramdyn.sim.rhs import N_DIAG
@@ -123,9 +129,11 @@ def main() -> None:
     kinds = {0: "free", 1: "end / EDCS or driver sample", 2: "position discontinuity",
              3: "time discontinuity"}
     counts = collections.Counter(accepted[:, L_STOP].astype(int))
-    print("accepted steps by what ended them: " + ", ".join(
-        f"{kinds[k]} {v} ({100 * v / len(accepted):.1f} %, mean {1e3 * accepted[accepted[:, L_STOP] == k, L_STEP].mean():.3f} ms)"
-        for k, v in sorted(counts.items())))
+    parts = []
+    for k, v in sorted(counts.items()):
+        mean = 1e3 * accepted[accepted[:, L_STOP] == k, L_STEP].mean()
+        parts.append(f"{kinds[k]} {v} ({100 * v / len(accepted):.1f} %, mean {mean:.3f} ms)")
+    print("accepted steps by what ended them: " + ", ".join(parts))
     print(f"rejected {np.sum(outcome == 1.0)}, redone for an EDCS sample {np.sum(outcome == 2.0)}"
           f"; matrices: new Jacobian {np.sum(log[:, L_JACOBIAN] == 1.0)}, re-factorised "
           f"{np.sum(log[:, L_JACOBIAN] == 2.0)}")
