@@ -96,8 +96,6 @@ def measure(short: str, overrides: list[str], controller: dict | None = None,
             reference_cache: Path | None = None) -> dict:
     import numpy as np
 
-    from tramdyn.sim.adaptive import CONTROLLER
-
     from bench.performance.accuracy import reference_metrics
     from bench.performance.common import (
         REFERENCE_CACHE,
@@ -107,7 +105,7 @@ def measure(short: str, overrides: list[str], controller: dict | None = None,
         run_metrics,
         timed_run,
     )
-    from tramdyn.sim.adaptive import L_OUTCOME, L_STEP, N_LOG
+    from tramdyn.sim.adaptive import CONTROLLER, L_OUTCOME, L_STEP, N_LOG
 
     vehicle, preset, extra, duration = case(short)
     cache = REFERENCE_CACHE if short in ACCURACY_SECTION_CASES else EXTRA_REFERENCES
