@@ -24,11 +24,13 @@ times tighter), where ROS2's pessimistic order-1 estimate keeps the error within
 
 W and the step size. A step h may use the matrices factorised at h_f: (I − γ h_f J) is
 (I − γ h W) with W = (h_f/h) J, a valid W. The controller's settings (:data:`CONTROLLER`) say
-when that is used; in short every change of the step re-factorises (Gauss-Jordan, about four
-right-hand sides on tram35), steps shortened to a stop excepted.
+when that is used; in short every change of the step re-factorises (Gauss-Jordan, 26 µs on
+tram35, about two right-hand sides: ``bench/profile_adaptive.py``), steps shortened to a stop
+excepted, and an accepted step is never followed by a shorter one (the step shrinks on
+rejections only).
 
-Error norm: max over the states of |est| / (atol + rtol · max(|y_n|, |y_n+1|)), ``est`` the
-estimate filtered through (I − γ h_f W)⁻¹, atol and rtol per state group
+Error norm: max (or, selectable, RMS) over the states of |est| / (atol + rtol · max(|y_n|,
+|y_n+1|)), ``est`` the estimate filtered through (I − γ h_f W)⁻¹, atol and rtol per state group
 (:meth:`tramdyn.sim.simulation.Simulation.tolerance_arrays`); the frictional energies are left
 out (they integrate the other states). A step with norm ≤ 1 is accepted; non-finite states are
 a rejection (a diverging step is retried smaller; below ``min_step`` the run stops, failed).
@@ -115,12 +117,33 @@ ROS34PW2_EMBEDDED = (
 #:   (module-a, ``edcs``), so every change of the step re-factorises (refactor_up and _down at
 #:   1 ± 1e-4) except for steps shortened to end on a stop;
 #: - an increase of the step below ``hold_growth`` is not taken (keeps the factorisation);
+#: - nor is a decrease after an accepted step by a factor of ``hold_shrink`` or more: at 0.9,
+#:   the safety factor, that is every decrease after an accepted step (its norm ≤ 1 gives a
+#:   factor ≥ 0.9), so the step shrinks only on a rejection. Half the re-factorisations were
+#:   such decreases (by < 10 %); measured against 1 (off; bench/bench_tolerance_groups.py,
+#:   labels ``default`` and ``hold-shrink-0.9``): factorisations per simulated second 545 → 233
+#:   on tram35 ``edcs`` (26 µs each: 3.5 % of the stepping), right-hand sides 2 % fewer,
+#:   rejections 585 → 926; frictional energies within 0.035 % (``edcs``) and 0.52 % (IRW
+#:   tangent, seeds 1-10; 0.72 % before), B1's peaks within 1.9 %;
 #: - the error estimate is filtered through (I − γ h_f W)⁻¹ (``filter_error``): ROS2's
 #:   embedded Euler step has R̂(−∞) = 1 − 1/γ = −2.4, so unfiltered its estimate of a stiff
 #:   component is larger than that component itself (Hairer and Wanner, Solving ODEs II,
 #:   section IV.8, filter the estimate of RADAU5 in the same way);
 #: - ``rejections_renew`` rejections in a row renew the Jacobian (a stale W is then suspected);
-#: - the next step is h · clip(safety · norm^(−1/(q+1)), shrink_min, growth_max).
+#: - the next step is h · clip(safety · norm^(−1/(q+1)), shrink_min, growth_max)
+#:   (:func:`_accepted_factor`; ``pi_current`` 1 and ``pi_previous`` 0: the classical
+#:   controller). Gustafsson's PI controller (0.7, 0.4) took 1.8x the steps on tram35 ``edcs``
+#:   (its steady norm is safety^(1/0.15) = 0.50, not 0.81) and still 1.4x with the safety
+#:   raised to 0.969 for the same steady norm: the steps are set by accuracy, not by
+#:   stability (0.7 % rejected), which is what PI control is for;
+#: - ``norm`` 0: the max norm (:func:`_error_norm`), so that a flange impact on one wheel is
+#:   not averaged away by the other states. The RMS norm (1) with the same tolerances took
+#:   2.8x fewer right-hand sides on tram35 ``edcs`` but missed every target (B1 peak 6.2 %,
+#:   IRW tangent energy 12.5 %); with every tolerance divided by 6 (≈ √(N/n), the RMS of n
+#:   equal ratios among N states, n the axles: N/n ≈ 41 on both vehicles) it holds them
+#:   (energy 0.055 %, B1 peak 1.67 %, IRW tangent 1.21 % on seeds 1-10) at 1.26x (tram35),
+#:   1.03x (module-a) and 1.29x (tangent) fewer right-hand sides, spending most of the peak
+#:   and IRW margins: kept selectable, not the default (docs/performance.md).
 CONTROLLER = {
     "refactor_up": 1.0001,
     "refactor_down": 0.9999,
@@ -130,6 +153,10 @@ CONTROLLER = {
     "shrink_min": 0.2,
     "growth_max": 2.0,
     "hold_growth": 1.2,
+    "norm": 0.0,
+    "pi_current": 1.0,
+    "pi_previous": 0.0,
+    "hold_shrink": 0.9,
 }
 #: a step ends this far before a discontinuity and the next starts this far after it [s]
 MARGIN = 1e-9
@@ -152,7 +179,8 @@ A_EDCS_STOP = 7  #: an EDCS sample the next step must end on [s] (−1: none)
 A_MIN_FREE_STEP = 8  #: smallest accepted step that was not shortened to a stop [s]
 A_DRIVER_NEXT = 9  #: index k of the speed-profile driver's next sample, at k · P_DRIVER_TIME
 A_HELD_TIME = 10  #: time the state was held standing at stops [s]
-N_CONTROL = 11
+A_PREVIOUS_NORM = 11  #: error norm of the last accepted step (0: none yet)
+N_CONTROL = 12
 
 # settings array (read only)
 P_MAX_STEP = 0  #: [s]
@@ -169,12 +197,17 @@ P_SHRINK_MIN = 10
 P_GROWTH_MAX = 11
 P_HOLD_GROWTH = 12
 P_DRIVER_TIME = 13  #: sample period of the speed-profile driver [s]
-N_SETTINGS = 14
+P_NORM = 14  #: 0: max norm, 1: root mean square over the states in the norm
+P_PI_CURRENT = 15  #: controller exponent on the step's norm, times 1 / (q + 1)
+P_PI_PREVIOUS = 16  #: controller exponent on the previous accepted step's norm, times 1 / (q + 1)
+P_HOLD_SHRINK = 17
+N_SETTINGS = 18
 CONTROLLER_SLOTS = {
     "refactor_up": P_REFACTOR_UP, "refactor_down": P_REFACTOR_DOWN,
     "filter_error": P_FILTER_ERROR, "rejections_renew": P_REJECTIONS_RENEW,
     "safety": P_SAFETY, "shrink_min": P_SHRINK_MIN, "growth_max": P_GROWTH_MAX,
-    "hold_growth": P_HOLD_GROWTH,
+    "hold_growth": P_HOLD_GROWTH, "norm": P_NORM, "pi_current": P_PI_CURRENT,
+    "pi_previous": P_PI_PREVIOUS, "hold_shrink": P_HOLD_SHRINK,
 }
 
 # columns of the optional step log (one row per attempt, while it has room)
@@ -230,6 +263,49 @@ def w_scale_stability(scale: float, tableau=None, points: int = 300) -> float:
                 stages.append(value / (1.0 - gamma * w))
             worst = max(worst, abs(1.0 + sum(m[j] * stages[j] for j in range(m.size))))
     return worst
+
+
+@kernel
+def _error_norm(error, state, y_new, atol, rtol, rms):
+    """(norm, index of the largest ratio) of the error estimate: the ratios |error| / (atol +
+    rtol · max(|y_n|, |y_n+1|)) of the states with a finite atol, their maximum (``rms`` 0)
+    or their root mean square (``rms`` 1, Hairer and Wanner, Solving ODEs I, eq. II.4.11).
+    A non-finite ratio gives an infinite norm."""
+    largest = 0.0
+    total = 0.0
+    count = 0
+    worst = -1
+    for k in range(error.size):
+        if not atol[k] < math.inf:
+            if not math.isfinite(error[k]):
+                return math.inf, k
+            continue
+        scale = atol[k] + rtol[k] * max(abs(state[k]), abs(y_new[k]))
+        ratio = abs(error[k]) / scale
+        if not ratio <= largest:  # also catches NaN
+            largest = ratio if math.isfinite(ratio) else math.inf
+            worst = k
+        total += ratio * ratio
+        count += 1
+    if rms == 0.0 or not math.isfinite(largest) or count == 0:
+        return largest, worst
+    return math.sqrt(total / count), worst
+
+
+@kernel
+def _accepted_factor(norm, previous_norm, exponent, growth, settings):
+    """Factor of the next step after an accepted one of error norm ``norm``: safety ·
+    norm^(pi_current · e) · previous^(−pi_previous · e), e = −1 / (q + 1), clipped to
+    [shrink_min, growth]. pi_current 1, pi_previous 0 is the classical (I) controller; 0.7 and
+    0.4 the PI controller of Gustafsson, Lundh and Söderlind (BIT 28, 1988, 270-287), which
+    damps the step-size oscillation of a step limited by stability rather than accuracy. The
+    previous norm is the last accepted step's (none after a rejection: then I control)."""
+    if norm <= 0.0:
+        return growth
+    factor = settings[P_SAFETY] * norm ** (settings[P_PI_CURRENT] * exponent)
+    if settings[P_PI_PREVIOUS] != 0.0 and previous_norm > 0.0:
+        factor *= previous_norm ** (-settings[P_PI_PREVIOUS] * exponent)
+    return min(growth, max(settings[P_SHRINK_MIN], factor))
 
 
 @kernel
@@ -608,24 +684,6 @@ def _embedded_solution(state, stages, stage_m, stage_e, y_new, error):
 
 
 @kernel
-def error_norm(state, y_new, error, atol, rtol):
-    """max over the states of |error| / (atol + rtol · max(|y|, |y_new|)), and the index of
-    the state that sets it (−1: none); a non-finite ratio makes it inf.
-
-    The max norm: a flange impact on one wheel is not averaged away by the other states.
-    """
-    norm = 0.0
-    worst = -1
-    for k in range(state.size):
-        scale = atol[k] + rtol[k] * max(abs(state[k]), abs(y_new[k]))
-        ratio = abs(error[k]) / scale
-        if not ratio <= norm:  # also catches NaN
-            norm = ratio if math.isfinite(ratio) else math.inf
-            worst = k
-    return norm, worst
-
-
-@kernel
 def _log_attempt(log, log_count, t, h, norm, matrices, kind, landing, worst):
     """One row of the step log (:data:`L_TIME` ...) while it has room."""
     if log_count[0] < log.shape[0]:
@@ -651,6 +709,7 @@ def _reject(t, h, norm, exponent, control, settings, counters):
         factor = max(settings[P_SHRINK_MIN], settings[P_SAFETY] * norm**exponent)
     control[A_STEP] = h * factor
     control[A_REJECT_STREAK] += 1.0
+    control[A_PREVIOUS_NORM] = 0.0  # after a rejection: I control
     renew = control[A_REJECT_STREAK] >= settings[P_REJECTIONS_RENEW]
     if renew and control[A_JACOBIAN_TIME] != t:
         control[A_FORCE_JACOBIAN] = 1.0
@@ -762,9 +821,9 @@ def _at_accepted_end(t, state, k1, args, diagnostics, counters, moved, record_at
 @kernel
 def _accepted(h, norm, landing, exponent, control, settings, counters):
     """The statistics of an accepted step of size h and the next step's proposal:
-    h · clip(safety · norm^exponent, shrink_min, growth_max), no growth right after a
-    rejection, growth below ``hold_growth`` not taken; a step shortened to a stop keeps the
-    proposal."""
+    h · :func:`_accepted_factor` (clipped to shrink_min, growth_max), no growth right after a
+    rejection, growth below ``hold_growth`` and a decrease by ``hold_shrink`` or less not
+    taken; a step shortened to a stop keeps the proposal."""
     counters[C_ACCEPTED] += 1
     if landing:
         counters[C_LANDINGS] += 1
@@ -775,10 +834,11 @@ def _accepted(h, norm, landing, exponent, control, settings, counters):
     if not landing and h < control[A_MIN_FREE_STEP]:
         control[A_MIN_FREE_STEP] = h
     growth = settings[P_GROWTH_MAX] if control[A_REJECT_STREAK] == 0.0 else 1.0
-    factor = growth
-    if norm > 0.0:
-        factor = min(growth, max(settings[P_SHRINK_MIN], settings[P_SAFETY] * norm**exponent))
+    factor = _accepted_factor(norm, control[A_PREVIOUS_NORM], exponent, growth, settings)
+    control[A_PREVIOUS_NORM] = norm
     if factor > 1.0 and factor < settings[P_HOLD_GROWTH]:
+        factor = 1.0
+    if factor < 1.0 and factor >= settings[P_HOLD_SHRINK]:
         factor = 1.0
     if not (landing and h < control[A_STEP]):
         control[A_STEP] = h * factor
@@ -876,7 +936,8 @@ def run_adaptive(
             # (I − γ h_f W)⁻¹ on the estimate: bounded for the stiff components, where the
             # embedded solution (not L-stable) differs from the L-stable one by O(1)
             solve_blocks(blocks, error)
-        norm, worst = error_norm(state, y_new, error, tolerance[0], tolerance[1])
+        norm, worst = _error_norm(error, state, y_new, tolerance[0], tolerance[1],
+                                  settings[P_NORM])
         _log_attempt(log, log_count, t, h, norm, matrices, kind, landing, worst)
         if not norm <= 1.0:
             if _reject(t, h, norm, exponent, control, settings, counters):
