@@ -192,7 +192,7 @@ GENERATORS: tuple[Generator, ...] = (
     Generator("track", "the figures and tables of docs/validation/track.md",
               "make_track_figures.py", stdout_page="track_tables.md"),
     Generator("vehicle", "docs/validation/vehicle.md and its figures",
-              "make_vehicle_figures.py", minutes=1.5),
+              "make_vehicle_figures.py", minutes=2.5),
     Generator("drives", "docs/validation/drives.md and its figures",
               "make_drive_figures.py", minutes=2.0),
     Generator("shaft-cost", "the shaft-cost table of docs/drive.md, section 10 (60 runs)",
