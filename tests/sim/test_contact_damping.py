@@ -59,10 +59,11 @@ def outer_ring_down(damping_ratio: float | None) -> tuple[float, float]:
 
 @pytest.mark.slow
 def test_flange_impact_rings_down_within_a_few_cycles():
-    """Undamped, the leading axle rattles between its flange and tread contacts at 80-170 Hz
-    with impacts as large as the first (range 0.1 s later: 111 % of the 83 kN impact); with the
-    default damping ratio (0.1) the oscillation is gone within about five cycles (0.1 s later
-    its range is 9 % of the 73 kN impact; 40 % with a ratio of 0.05).
+    """Undamped, the leading axle rattles between its flange and tread contacts with impacts
+    nearly as large as the first (range 0.1 s later: 63 % of the 112.6 kN impact on this
+    version); with the default damping ratio (0.1) the oscillation is gone within about five
+    cycles (0.1 s later its range is 3 % of the 101.8 kN impact; 18 % with a ratio of 0.05;
+    docs/generated/contact_damping_numbers.md).
     docs/validation/contact_damping.png shows both."""
     peak_undamped, range_undamped = outer_ring_down(0.0)
     peak, later = outer_ring_down(None)
