@@ -135,6 +135,9 @@ def test_the_targets_follow_the_numbers():
             "pass",  # |-1 %| <= 2 %
         "cold start of `tramdyn run edcs` (empty numba cache)": "**fail**",  # 70 s >= 60 s
         "warm start overhead (process start to the first time step)": "pass",  # 2 s < 3 s
+        # issue 19's bounds on the same numbers: 70 s > 15 s, 2 s > 1.5 s
+        "cold start of `tramdyn run edcs` (empty numba cache), issue 19": "**fail**",
+        "warm start overhead (process start to the first time step), issue 19": "**fail**",
         "linear scaling in simulated time (2, 4, 8 s)": "pass",  # exactly linear
         "linear scaling in vehicle size (1, 3, 5 carbodies)": "pass",
         "ratio to scipy solve_ivp on the same RHS (cost per simulated s)": "pass",  # 20x, 300x

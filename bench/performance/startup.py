@@ -145,17 +145,25 @@ def measure(options) -> dict:
 
 
 def targets(section: dict | None) -> list[dict]:
+    """Issue 8's bounds (cold < 60 s, warm overhead < 3 s) and issue 19's (cold <= 15 s, warm
+    <= 1.5 s to the first step)."""
     if not section:
-        return [target("cold start of `tramdyn run edcs`", "< 60 s", "–", None),
-                target("warm start overhead", "< 3 s", "–", None)]
+        return [target("cold start of `tramdyn run edcs`", "< 60 s (issue 8), <= 15 s (issue 19)",
+                       "–", None),
+                target("warm start overhead", "< 3 s (issue 8), <= 1.5 s (issue 19)", "–", None)]
     cold = section["cold"]
     overhead = section["warm_overhead_s"]
+    measured = f"{cold['wall_s']:.1f} s (compile {cold['attrs']['compile_time_s']:.1f} s)"
+    ran = cold["exit_code"] == 0
     return [
         target("cold start of `tramdyn run edcs` (empty numba cache)", "< 60 s in total",
-               f"{cold['wall_s']:.1f} s (compile {cold['attrs']['compile_time_s']:.1f} s)",
-               cold["wall_s"] < 60.0 and cold["exit_code"] == 0),
+               measured, cold["wall_s"] < 60.0 and ran),
+        target("cold start of `tramdyn run edcs` (empty numba cache), issue 19", "<= 15 s",
+               measured, cold["wall_s"] <= 15.0 and ran),
         target("warm start overhead (process start to the first time step)", "< 3 s",
-               f"{overhead:.2f} s", overhead < 3.0)]
+               f"{overhead:.2f} s", overhead < 3.0),
+        target("warm start overhead (process start to the first time step), issue 19",
+               "<= 1.5 s", f"{overhead:.2f} s", overhead <= 1.5)]
 
 
 def run_row(label: str, run: dict, wall_digits: int = 2) -> list:
