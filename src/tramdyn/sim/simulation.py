@@ -1731,6 +1731,11 @@ class Simulation:
             dofs = [k for k in range(6) if k != DOF_PITCH]
             index = [6 * body + k for k in dofs] + [6 * nb + 6 * body + k for k in dofs]
             index += sorted({12 * nb + int(k) for k in vehicle.axle_spin[a]})
+            if os.environ.get("TRAMDYN_W_POSITION", "0") == "1":
+                # PROTOTYPE (issue 19 investigation): the column of the vehicle position s in
+                # every axle block: the rails' irregularity and the layout move under the
+                # wheels with s; its row (ds/dt = V) is zero in W, so the blocks stay apart
+                index.append(int(self.index_s))
             if self.drive.motors:
                 layout = self.drive_layout
                 for wheel in (2 * a, 2 * a + 1):
