@@ -98,6 +98,7 @@ from tramdyn.sim.integrate import (
     drive_loops_changed,
     factor_blocks,
     note_drive_loops,
+    position_column,
     record,
     rosenbrock_stages,
     solve_blocks,
@@ -974,6 +975,9 @@ def run_adaptive(
         if full:
             return t, record_index, STATUS_RECORDS_FULL
         _accepted(h, norm, landing, exponent, control, settings, counters)
+        if landing and kind == STOP_POSITION and blocks[25][0] >= 0:
+            # PROTOTYPE (issue 19): past a position stop the rails' slopes have stepped
+            position_column(t, state, k1, args, blocks, counters)
         # -- derailment criterion: Y/Q over the distance run ---------------------------------
         if derailed(diagnostics, safety, abs(state[safety[3]]) * h):
             return t, record_index, 3

@@ -306,7 +306,31 @@ def compute_jacobian(t, state, f0, args, blocks, counters, diagnostics0):
         for i in range(block_size[b]):
             row = block_index[b, i]
             speed_difference[b, i] = f_perturbed[row] - f0[row]
+    if blocks[25][0] >= 0:
+        position_column(t, state, f0, args, blocks, counters)
     counters[C_JACOBIANS] += 1
+
+
+@kernel
+def position_column(t, state, f0, args, blocks, counters):
+    """The raw column of the vehicle position s in the block rows (forward difference, one
+    RHS), and, after a factorisation, its scaled coupling (γ dt of that factorisation)."""
+    block_index, block_size, perturbed, f_perturbed = blocks[0], blocks[1], blocks[5], blocks[6]
+    diagnostics = blocks[8]
+    position = blocks[25][0]
+    for i in range(state.size):
+        perturbed[i] = state[i]
+    step = JACOBIAN_RELATIVE_STEP * max(abs(state[position]), JACOBIAN_STEP_FLOOR)
+    perturbed[position] = state[position] + step
+    blocks[27][0] = perturbed[position] - state[position]
+    rhs(t, perturbed, f_perturbed, *args, diagnostics)
+    counters[C_RHS] += 1
+    gamma_dt = blocks[29][0]
+    for b in range(block_index.shape[0]):
+        for i in range(block_size[b]):
+            row = block_index[b, i]
+            blocks[26][b, i] = f_perturbed[row] - f0[row]
+            blocks[28][b, i] = gamma_dt * blocks[26][b, i] / blocks[27][0]
 
 
 @kernel
@@ -342,6 +366,11 @@ def factor_blocks(gamma_dt, blocks, counters):
                 speed_row[b, k] = (
                     -gamma_dt * row_change[b, k] * inverse_mass * row_inverse_step[b, k]
                 )
+    if blocks[25][0] >= 0:
+        blocks[29][0] = gamma_dt
+        for b in range(n_blocks):
+            for i in range(block_size[b]):
+                blocks[28][b, i] = gamma_dt * blocks[26][b, i] / blocks[27][0]
     speed_diagonal = 1.0 - gamma_dt * frame / step
     # the explicit inverse of every block: a solve is then one dense matrix-vector product,
     # summed column by column so that the inner loop has no dependency chain and vectorises
@@ -417,6 +446,8 @@ def solve_blocks(blocks, vector):
         _solve_with_speed_row(blocks, vector, speed_index)
         return
     speed = vector[speed_index]
+    position = blocks[25][0]
+    r_position = vector[position] if position >= 0 else 0.0
     for b in range(block_index.shape[0]):
         if not ok[b]:
             continue
@@ -425,6 +456,8 @@ def solve_blocks(blocks, vector):
             result[i] = 0.0
         for j in range(n):
             x = vector[block_index[b, j]] + coupling[b, j] * speed
+            if position >= 0:
+                x += blocks[28][b, j] * r_position
             for i in range(n):
                 result[i] += inverses[b, j, i] * x
         for i in range(n):
@@ -453,6 +486,8 @@ def _solve_with_speed_row(blocks, vector, speed_index):
                 x = vector[block_index[b, j]]
                 if j == x_row[b]:
                     x += r_speed
+                if blocks[25][0] >= 0:
+                    x += blocks[28][b, j] * vector[blocks[25][0]]
                 for i in range(n):
                     result[i] += inverses[b, j, i] * x
             for i in range(n):
@@ -797,7 +832,7 @@ def allocate(n_state: int, n_wheels: int) -> tuple[np.ndarray, ...]:
 def allocate_blocks(
     block_index: np.ndarray, n_state: int, n_wheels: int, speed_index: int = 0,
     speed_row_mass: float = 0.0, x_velocity_rows: np.ndarray | None = None,
-    gauss_jordan: bool = False,
+    gauss_jordan: bool = False, position_index: int = -1,
 ) -> tuple:
     """Work arrays of the Jacobian blocks.
 
@@ -862,4 +897,12 @@ def allocate_blocks(
         np.zeros((n_blocks, width)),  # 22: the speed row's raw change of the forces
         np.ones((n_blocks, width)),  # 23: 1 / the step of each column
         np.array([1.0 if gauss_jordan else 0.0]),  # 24: invert by Gauss-Jordan
+        # PROTOTYPE (issue 19): the column of the vehicle position s (the rails move under
+        # the wheels with s); s's own row of W is zero, so it is a coupling column like the
+        # speed's, refreshed alone (one RHS) where the rails' slopes step
+        np.array([position_index], dtype=np.int64),  # 25: s's index (-1: no column)
+        np.zeros((n_blocks, width)),  # 26: f(s + step) − f in the block rows
+        np.ones(1),  # 27: that step
+        np.zeros((n_blocks, width)),  # 28: the column scaled by γ dt
+        np.zeros(1),  # 29: γ dt of the last factorisation
     )

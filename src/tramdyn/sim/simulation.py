@@ -1529,6 +1529,10 @@ class Simulation:
             float(self.vehicle.body_mass.sum()) if self.variable_speed else 0.0,
             6 * self.vehicle.n_bodies + 6 * np.arange(self.vehicle.n_bodies),
             gauss_jordan=True,
+            # PROTOTYPE (issue 19): W's column of the vehicle position, refreshed at every
+            # position stop
+            position_index=(int(self.index_s)
+                            if os.environ.get("TRAMDYN_W_POSITION", "0") == "2" else -1),
         )
         # the most records one call can make: those up to a step (or a driver sample) past
         # the chunk's end, and the final state
