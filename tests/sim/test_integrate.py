@@ -9,6 +9,7 @@ from tramdyn.sim.integrate import (
     C_RHS,
     N_COUNTERS,
     allocate_blocks,
+    factor_blocks,
     invert_in_place,
     lu_factor,
     lu_solve,
@@ -131,6 +132,34 @@ def test_solve_blocks_inverts_only_the_block_rows():
     expected[[2, 3, 8, 9]] = np.linalg.solve(matrices[1], vector[[2, 3, 8, 9]])
     solve_blocks(blocks, vector)
     np.testing.assert_allclose(vector, expected, rtol=1e-12)
+
+
+def test_solve_blocks_with_a_position_column_matches_a_dense_solve():
+    """(I − γ h W) u = r with W = the blocks plus a column of the vehicle position (its own
+    row zero, prototype of issue 19): the dense solve of that matrix."""
+    rng = np.random.default_rng(5)
+    n_state, position = 10, 0
+    index = np.array([[1, 4, 7, -1], [2, 3, 8, 9]])
+    blocks = allocate_blocks(index, n_state, 2, speed_index=5, gauss_jordan=True,
+                             position_index=position)
+    gamma_h = 0.01
+    jacobian = [rng.normal(size=(3, 3)) * 50, rng.normal(size=(4, 4)) * 50]
+    column = [rng.normal(size=3) * 1e3, rng.normal(size=4) * 1e3]
+    for b in range(2):
+        size = jacobian[b].shape[0]
+        blocks[19][b, :size, :size] = jacobian[b]
+        blocks[26][b, :size] = column[b] * 1e-5  # the raw change for a step of 1e-5
+    blocks[27][0] = 1e-5
+    blocks[21][0] = 1.0  # speed step; the speed column stays zero
+    factor_blocks(gamma_h, blocks, np.zeros(N_COUNTERS, dtype=np.int64))
+    dense = np.eye(n_state)
+    for b, rows in enumerate(([1, 4, 7], [2, 3, 8, 9])):
+        dense[np.ix_(rows, rows)] -= gamma_h * jacobian[b]
+        dense[rows, position] -= gamma_h * column[b]
+    vector = rng.normal(size=n_state)
+    expected = np.linalg.solve(dense, vector)
+    solve_blocks(blocks, vector)
+    np.testing.assert_allclose(vector, expected, rtol=1e-10, atol=1e-12)
 
 
 def test_allocate_blocks_checks_the_padding():
