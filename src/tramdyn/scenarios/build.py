@@ -157,6 +157,7 @@ def build_simulation(scenario: Scenario) -> Simulation:
             atol_axle_vertical_velocities=scenario.solver.atol.axle_vertical_velocities,
             atol_axle_roll_velocities=scenario.solver.atol.axle_roll_velocities,
             max_step=scenario.solver.max_step,
+            position_column=scenario.solver.position_column,
         ),
         variable_speed=scenario.variable_speed or speed_profile is not None,
         start=start,

@@ -245,6 +245,11 @@ class SolverModel(_Model):
     rtol: float = Field(3e-3, ge=1e-10, le=0.1, description="relative tolerance (adaptive)")
     atol: ToleranceModel = ToleranceModel()
     max_step: float = Field(2.5e-3, ge=1e-6, le=5e-3, description="[s] longest step (adaptive)")
+    position_column: bool = Field(
+        True,
+        description="adaptive: W holds the forces' dependence on the vehicle position (the "
+        "rails moving under the wheels); false: the axle blocks and the speed column only",
+    )
 
 
 class ContactModel(_Model):

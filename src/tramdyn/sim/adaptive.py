@@ -976,7 +976,7 @@ def run_adaptive(
             return t, record_index, STATUS_RECORDS_FULL
         _accepted(h, norm, landing, exponent, control, settings, counters)
         if landing and kind == STOP_POSITION and blocks[25][0] >= 0:
-            # PROTOTYPE (issue 19): past a position stop the rails' slopes have stepped
+            # past a position stop the rails' slopes have stepped: W's position column anew
             position_column(t, state, k1, args, blocks, counters)
         # -- derailment criterion: Y/Q over the distance run ---------------------------------
         if derailed(diagnostics, safety, abs(state[safety[3]]) * h):

@@ -154,6 +154,13 @@ class SolverSpec:
     atol_axle_roll_velocities: float | None = 3e-4
     max_step: float = 2.5e-3  #: adaptive: longest step [s]
     min_step: float = 1e-8  #: adaptive: a rejected step below this stops the run [s]
+    #: adaptive: W's column of the vehicle position s (:mod:`tramdyn.sim.adaptive`, "W"): the
+    #: forces' dependence on s, the rails (irregularity, layout) moving under the wheels.
+    #: Without it W leaves out (∂f/∂s)·V and ROS2's estimate on irregular track is dominated
+    #: by that part; with it the right-hand sides per simulated second fall 1.7x (tram35
+    #: ``edcs``), 2.0x (module-a) and 2.4x (IRW tangent, seeds 1-10) at the same targets
+    #: (docs/model.md, "Integration")
+    position_column: bool = True
 
     def __post_init__(self) -> None:
         if self.method not in METHODS:
@@ -183,6 +190,8 @@ class SolverSpec:
             raise InputError("solver.max_step", self.max_step, "between 1e-6 and 5e-3 s")
         if not 1e-12 <= self.min_step <= 1e-5:
             raise InputError("solver.min_step", self.min_step, "between 1e-12 and 1e-5 s")
+        if not isinstance(self.position_column, bool):
+            raise InputError("solver.position_column", self.position_column, "true or false")
 
     @property
     def axle_vertical_velocity_tolerance(self) -> float:
@@ -1529,10 +1538,8 @@ class Simulation:
             float(self.vehicle.body_mass.sum()) if self.variable_speed else 0.0,
             6 * self.vehicle.n_bodies + 6 * np.arange(self.vehicle.n_bodies),
             gauss_jordan=True,
-            # PROTOTYPE (issue 19): W's column of the vehicle position, refreshed at every
-            # position stop
-            position_index=(int(self.index_s)
-                            if os.environ.get("TRAMDYN_W_POSITION", "0") == "2" else -1),
+            # W's column of the vehicle position (refreshed at every position stop)
+            position_index=int(self.index_s) if solver.position_column else -1,
         )
         # the most records one call can make: those up to a step (or a driver sample) past
         # the chunk's end, and the final state
@@ -1705,6 +1712,7 @@ class Simulation:
             "atol_axle_vertical_velocities": solver.axle_vertical_velocity_tolerance,
             "atol_axle_roll_velocities": solver.axle_roll_velocity_tolerance,
             "max_step_setting_s": solver.max_step,
+            "position_column": int(solver.position_column),
             "edcs_sample_time_s": run.sample_time,
         })
         if run.driver_on:
@@ -1735,11 +1743,6 @@ class Simulation:
             dofs = [k for k in range(6) if k != DOF_PITCH]
             index = [6 * body + k for k in dofs] + [6 * nb + 6 * body + k for k in dofs]
             index += sorted({12 * nb + int(k) for k in vehicle.axle_spin[a]})
-            if os.environ.get("TRAMDYN_W_POSITION", "0") == "1":
-                # PROTOTYPE (issue 19 investigation): the column of the vehicle position s in
-                # every axle block: the rails' irregularity and the layout move under the
-                # wheels with s; its row (ds/dt = V) is zero in W, so the blocks stay apart
-                index.append(int(self.index_s))
             if self.drive.motors:
                 layout = self.drive_layout
                 for wheel in (2 * a, 2 * a + 1):
