@@ -22,8 +22,10 @@ for _name in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "M
     os.environ[_name] = "1"
 
 
-def step_log(short: str, on: bool, duration: float | None):
+def step_log(short: str, on: bool, duration: float | None, controller: dict | None = None):
     import numpy as np
+
+    from tramdyn.sim.adaptive import CONTROLLER
 
     from bench.bench_tolerance_groups import case, state_groups
     from bench.performance.common import build, overrides_for
@@ -34,7 +36,13 @@ def step_log(short: str, on: bool, duration: float | None):
     _, sim, _ = build([*overrides_for(vehicle, None, duration, None), *extra,
                        f"solver.position_column={'true' if on else 'false'}"], preset)
     sim.step_log = np.zeros((int(60000 * duration), N_LOG))
-    data = sim.run()
+    saved = dict(CONTROLLER)
+    CONTROLLER.update(controller or {})  # copied into the run's settings array
+    try:
+        data = sim.run()
+    finally:
+        CONTROLLER.clear()
+        CONTROLLER.update(saved)
     owner = {}
     for name, indices in state_groups(sim).items():
         for k in indices:
@@ -93,12 +101,15 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--duration", type=float, default=None, help="[s] (default: the case's)")
     p.add_argument("--only", choices=("on", "off"), default=None)
     p.add_argument("--save", type=Path, default=None)
+    p.add_argument("--controller", action="append", default=[],
+                   help="KEY=VALUE of tramdyn.sim.adaptive.CONTROLLER (repeat)")
     options = p.parse_args(argv)
+    controller = {k: float(v) for k, v in (item.split("=") for item in options.controller)}
     for short in options.cases.split(","):
         for on in (True, False):
             if options.only and options.only != ("on" if on else "off"):
                 continue
-            log, owner, attrs = step_log(short, on, options.duration)
+            log, owner, attrs = step_log(short, on, options.duration, controller)
             if options.save:
                 options.save.mkdir(parents=True, exist_ok=True)
                 np.save(options.save / f"{short}-{'on' if on else 'off'}.npy", log)

@@ -411,3 +411,27 @@ def test_after_an_accepted_step_the_step_shrinks_only_on_a_rejection():
     assert free > 0.1, free
     assert held_factorisations < 0.8 * free_factorisations, (held_factorisations,
                                                               free_factorisations)
+
+
+def test_the_position_column_is_in_w_by_default_and_lets_the_steps_grow_on_irregular_track():
+    """``solver.position_column`` (default on) puts the forces' dependence on the vehicle
+    position into W: on irregular tangent track (IRWs) ROS2's estimate then no longer carries
+    the missing (∂f/∂s)·V term, so the run takes far fewer right-hand sides (2.4x on 10 s,
+    seeds 1-10, bench/bench_tolerance_groups.py) at the same frictional energy. Off, W is the
+    former one: the attrs say so and the column is absent from the blocks."""
+    base = ["drive.mode=irw", "duration=1.0"]
+    runs = {}
+    for on in (True, False):
+        sim = build_simulation(load_scenario(
+            "tangent", [*base, f"solver.position_column={'true' if on else 'false'}"]))
+        data = sim.run()
+        assert data.attrs["status"] == "ok"
+        assert data.attrs["position_column"] == int(on)
+        assert (sim._adaptive_arguments().blocks[25][0] >= 0) == on
+        runs[on] = data
+    assert load_scenario("tangent", base).solver.position_column  # the default
+    on, off = runs[True].attrs, runs[False].attrs
+    assert on["n_rhs"] < off["n_rhs"] / 1.5, (on["n_rhs"], off["n_rhs"])
+    energy_on, energy_off = bogie_energy(runs[True]), bogie_energy(runs[False])
+    for bogie, value in energy_off.items():
+        assert energy_on[bogie] == pytest.approx(value, rel=0.02), bogie

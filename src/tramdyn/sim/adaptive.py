@@ -2,9 +2,9 @@
 ``ros34pw2-adaptive``).
 
 Methods. Both are W-methods, of their order for *any* matrix W, which is what our W is:
-block-diagonal (the axle blocks and the speed column of :mod:`tramdyn.sim.integrate`), zero in
-every other row, and stale between updates. The error estimate is the difference from an
-embedded solution that is a W-method too:
+block-diagonal (the axle blocks and the speed column of :mod:`tramdyn.sim.integrate`, and the
+column of the vehicle position, below), zero in every other row, and stale between updates. The
+error estimate is the difference from an embedded solution that is a W-method too:
 
 - ROS2 (Verwer, Spee, Blom and Hundsdorfer, SIAM J. Sci. Comput. 20, 1999, 1456-1480), order
   2, with the estimate of that paper: ŷ = y_n + h k_1, the linearly implicit Euler step inside
@@ -21,6 +21,24 @@ irregular tangent track with IRWs ROS34PW2's estimate missed a bias of its own: 
 frictional energy at its default tolerances (+13 % with the axles' vertical velocities ten
 times tighter), where ROS2's pessimistic order-1 estimate keeps the error within 1 %
 (docs/performance.md).
+
+W's position column (``solver.position_column``, on by default). The forces depend on the
+vehicle position s: the rails (irregularity, layout) move under the wheels, by (∂f/∂s)·V per
+second. W holds that column in the axle blocks' rows (s's own row stays zero, so it is a
+coupling column like the speed's, applied in :func:`tramdyn.sim.integrate.solve_blocks`
+without entering the factorisation), renewed with the Jacobian and, alone (one right-hand side,
+no factorisation), after every step landing on a position stop, where the rails' slopes step.
+Without it ROS2's order-1 estimate on irregular track is dominated by the missing term, about
+ten times the error it is meant to measure (``bench/probe_w_position.py``: J f against W f).
+With it, against rk4 at 1/24 ms (``bench/bench_tolerance_groups.py``, the default against
+``--set solver.position_column=false``; docs/model.md, "Integration"), the right-hand sides per
+simulated second fall 1.7x (tram35 ``edcs``), 2.0x (module-a) and 2.4x (IRW tangent, seeds
+1-10) at the same targets. Renewed with the Jacobian only (``position_refresh`` 0) it saves
+half as much (IRW tangent seed 1: 7,984 right-hand sides per second against 4,077 and 10,315
+without the column). More steps are rejected (tram35 ``edcs`` 1.1 % → 7.7 %, the tangent
+0.2 % → 12 %): the estimate now follows the true local error, which varies from step to step
+(grid points, flange contact), where before the smooth missing term set a smaller, steady
+step; see :data:`CONTROLLER` for what was measured against it.
 
 W and the step size. A step h may use the matrices factorised at h_f: (I − γ h_f J) is
 (I − γ h W) with W = (h_f/h) J, a valid W. The controller's settings (:data:`CONTROLLER`) say
@@ -144,7 +162,23 @@ ROS34PW2_EMBEDDED = (
 #:   equal ratios among N states, n the axles: N/n ≈ 41 on both vehicles) it holds them
 #:   (energy 0.055 %, B1 peak 1.67 %, IRW tangent 1.21 % on seeds 1-10) at 1.26x (tram35),
 #:   1.03x (module-a) and 1.29x (tangent) fewer right-hand sides, spending most of the peak
-#:   and IRW margins: kept selectable, not the default (docs/performance.md).
+#:   and IRW margins: kept selectable, not the default (docs/performance.md);
+#: - with W's position column the rejections rise (tram35 ``edcs`` 926 → 3,747 in 15 s,
+#:   IRW tangent seed 1 116 → 2,295 in 10 s, 12 % of the attempts), for two reasons
+#:   (``python bench/probe_rejections.py --cases t1,tram35``): the step after one landing on a
+#:   position stop carries the proposal of the steps before into the slope step's aftermath
+#:   (the rail's lateral velocity V · slope steps there, so the forces do), and 41 % of those
+#:   steps are rejected on the tangent (35 % of its rejections; 4 % without the column); and
+#:   the norm of the free steps varies from step to step (5-95 % of the ratio of consecutive
+#:   norms at an equal step 0.60-1.44, against 0.98-1.01 without the column, whose missing term
+#:   was smooth), so the step, shrinking on rejections only, finds its limit by them. Measured
+#:   against (cost: right-hand sides + 2 factorisations per simulated second, tangent seeds 1-3
+#:   and tram35 ``edcs``): ``position_landing_factor`` 0.7 on the step after a position landing
+#:   (seed 1: rejections −35 %, cost +3 %; 0.5: −46 %, +17 %), ``hold_shrink`` 1 (rejections
+#:   −7 to −22 %, cost +13 to +16 %), the PI controller (rejections ÷11 to ÷27, cost +22 to
+#:   +29 %): none pays, a rejection costing
+#:   about one right-hand side and one or two factorisations (bench/results/w_position_column.json);
+#: - ``position_refresh`` 0 renews the position column with the Jacobian only (measured: above).
 CONTROLLER = {
     "refactor_up": 1.0001,
     "refactor_down": 0.9999,
@@ -158,6 +192,8 @@ CONTROLLER = {
     "pi_current": 1.0,
     "pi_previous": 0.0,
     "hold_shrink": 0.9,
+    "position_landing_factor": 1.0,
+    "position_refresh": 1.0,
 }
 #: a step ends this far before a discontinuity and the next starts this far after it [s]
 MARGIN = 1e-9
@@ -202,13 +238,17 @@ P_NORM = 14  #: 0: max norm, 1: root mean square over the states in the norm
 P_PI_CURRENT = 15  #: controller exponent on the step's norm, times 1 / (q + 1)
 P_PI_PREVIOUS = 16  #: controller exponent on the previous accepted step's norm, times 1 / (q + 1)
 P_HOLD_SHRINK = 17
-N_SETTINGS = 18
+P_POSITION_LANDING_FACTOR = 18  #: the proposal after a step landing on a position stop, times
+P_POSITION_REFRESH = 19  #: 1: W's position column (if on) anew after a position stop
+N_SETTINGS = 20
 CONTROLLER_SLOTS = {
     "refactor_up": P_REFACTOR_UP, "refactor_down": P_REFACTOR_DOWN,
     "filter_error": P_FILTER_ERROR, "rejections_renew": P_REJECTIONS_RENEW,
     "safety": P_SAFETY, "shrink_min": P_SHRINK_MIN, "growth_max": P_GROWTH_MAX,
     "hold_growth": P_HOLD_GROWTH, "norm": P_NORM, "pi_current": P_PI_CURRENT,
     "pi_previous": P_PI_PREVIOUS, "hold_shrink": P_HOLD_SHRINK,
+    "position_landing_factor": P_POSITION_LANDING_FACTOR,
+    "position_refresh": P_POSITION_REFRESH,
 }
 
 # columns of the optional step log (one row per attempt, while it has room)
@@ -975,7 +1015,10 @@ def run_adaptive(
         if full:
             return t, record_index, STATUS_RECORDS_FULL
         _accepted(h, norm, landing, exponent, control, settings, counters)
-        if landing and kind == STOP_POSITION and blocks[25][0] >= 0:
+        if landing and kind == STOP_POSITION:
+            control[A_STEP] *= settings[P_POSITION_LANDING_FACTOR]
+        if (landing and kind == STOP_POSITION and blocks[25][0] >= 0
+                and settings[P_POSITION_REFRESH] != 0.0):
             # past a position stop the rails' slopes have stepped: W's position column anew
             position_column(t, state, k1, args, blocks, counters)
         # -- derailment criterion: Y/Q over the distance run ---------------------------------

@@ -897,9 +897,9 @@ def allocate_blocks(
         np.zeros((n_blocks, width)),  # 22: the speed row's raw change of the forces
         np.ones((n_blocks, width)),  # 23: 1 / the step of each column
         np.array([1.0 if gauss_jordan else 0.0]),  # 24: invert by Gauss-Jordan
-        # PROTOTYPE (issue 19): the column of the vehicle position s (the rails move under
-        # the wheels with s); s's own row of W is zero, so it is a coupling column like the
-        # speed's, refreshed alone (one RHS) where the rails' slopes step
+        # the column of the vehicle position s (the rails move under the wheels with s;
+        # solver.position_column, tramdyn.sim.adaptive); s's own row of W is zero, so it is a
+        # coupling column like the speed's, renewed alone (one RHS) where the rails' slopes step
         np.array([position_index], dtype=np.int64),  # 25: s's index (-1: no column)
         np.zeros((n_blocks, width)),  # 26: f(s + step) − f in the block rows
         np.ones(1),  # 27: that step
