@@ -416,9 +416,11 @@ def test_after_an_accepted_step_the_step_shrinks_only_on_a_rejection():
 def test_the_position_column_is_in_w_by_default_and_lets_the_steps_grow_on_irregular_track():
     """``solver.position_column`` (default on) puts the forces' dependence on the vehicle
     position into W: on irregular tangent track (IRWs) ROS2's estimate then no longer carries
-    the missing (∂f/∂s)·V term, so the run takes far fewer right-hand sides (2.4x on 10 s,
-    seeds 1-10, bench/bench_tolerance_groups.py) at the same frictional energy. Off, W is the
-    former one: the attrs say so and the column is absent from the blocks."""
+    the missing (∂f/∂s)·V term, so the run takes far fewer right-hand sides (here 1480 against
+    4325, 2.9x; 2.4x on 10 s, seeds 1-10, bench/bench_tolerance_groups.py) at the same
+    frictional energy (0.3 % apart). Renewed with the Jacobian only, not after each position
+    stop, the column saves 1.8x (CONTROLLER position_refresh 0), which this check fails. Off, W
+    is the former one: the attrs say so and the column is absent from the blocks."""
     base = ["drive.mode=irw", "duration=1.0"]
     runs = {}
     for on in (True, False):
@@ -431,7 +433,7 @@ def test_the_position_column_is_in_w_by_default_and_lets_the_steps_grow_on_irreg
         runs[on] = data
     assert load_scenario("tangent", base).solver.position_column  # the default
     on, off = runs[True].attrs, runs[False].attrs
-    assert on["n_rhs"] < off["n_rhs"] / 1.5, (on["n_rhs"], off["n_rhs"])
+    assert on["n_rhs"] < off["n_rhs"] / 2.3, (on["n_rhs"], off["n_rhs"])
     energy_on, energy_off = bogie_energy(runs[True]), bogie_energy(runs[False])
     for bogie, value in energy_off.items():
         assert energy_on[bogie] == pytest.approx(value, rel=0.02), bogie
