@@ -25,11 +25,9 @@ for _name in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "M
 def step_log(short: str, on: bool, duration: float | None, controller: dict | None = None):
     import numpy as np
 
-    from tramdyn.sim.adaptive import CONTROLLER
-
     from bench.bench_tolerance_groups import case, state_groups
     from bench.performance.common import build, overrides_for
-    from tramdyn.sim.adaptive import N_LOG
+    from tramdyn.sim.adaptive import CONTROLLER, N_LOG
 
     vehicle, preset, extra, full = case(short)
     duration = duration or full

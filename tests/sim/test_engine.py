@@ -99,7 +99,10 @@ def test_equilibrium_under_a_driver_torque(load, torque, speed):
         # run is up to 2.1 % (lateral) and 3.8 % (longitudinal) of the peak, and 7.6e-7 m, from
         # the left curve at ten times tighter tolerances. (With the axles' vertical and roll
         # velocities at the other velocities' 1e-4, before issue 19's tolerance split: 0.55 %,
-        # 0.72 %, 1.0e-7 m apart; 1.6 %, 3.5 % and 4.5e-7 m from the tight run.)
+        # 0.72 %, 1.0e-7 m apart; 1.6 %, 3.5 % and 4.5e-7 m from the tight run.) With W's
+        # position column (the default since): 3234 against 3239 steps, 0.53 % (lateral),
+        # 0.42 % (longitudinal), 9.5e-8 m apart (without it on today's model: 3371 against
+        # 3247, 0.82 %, 1.33 %, 3.6e-7 m); the bounds kept for the spread measured before.
         ("ros2-adaptive", 3e-2, 2e-6),
     ],
 )

@@ -35,10 +35,11 @@ With it, against rk4 at 1/24 ms (``bench/bench_tolerance_groups.py``, the defaul
 simulated second fall 1.7x (tram35 ``edcs``), 2.0x (module-a) and 2.4x (IRW tangent, seeds
 1-10) at the same targets. Renewed with the Jacobian only (``position_refresh`` 0) it saves
 half as much (IRW tangent seed 1: 7,984 right-hand sides per second against 4,077 and 10,315
-without the column). More steps are rejected (tram35 ``edcs`` 1.1 % → 7.7 %, the tangent
-0.2 % → 12 %): the estimate now follows the true local error, which varies from step to step
-(grid points, flange contact), where before the smooth missing term set a smaller, steady
-step; see :data:`CONTROLLER` for what was measured against it.
+without the column). More steps are rejected (tram35 ``edcs`` 1.1 % → 7.7 % of the
+attempts, the IRW tangent 0.2-0.4 % → 7.5-16 %): the estimate now follows the true local
+error, which varies from step to step (grid points, flange contact), where before the smooth
+missing term set a smaller, steady step; see :data:`CONTROLLER` for what was measured
+against it.
 
 W and the step size. A step h may use the matrices factorised at h_f: (I − γ h_f J) is
 (I − γ h W) with W = (h_f/h) J, a valid W. The controller's settings (:data:`CONTROLLER`) say
