@@ -437,3 +437,51 @@ def test_the_position_column_is_in_w_by_default_and_lets_the_steps_grow_on_irreg
     energy_on, energy_off = bogie_energy(runs[True]), bogie_energy(runs[False])
     for bogie, value in energy_off.items():
         assert energy_on[bogie] == pytest.approx(value, rel=0.02), bogie
+
+
+# -- the motor currents' tolerance -------------------------------------------------------------
+
+
+def _current_states(sim):
+    """Indices of every wheel's i_d and i_q states."""
+    from tramdyn.drive.dcs import I_D, I_Q, WHEEL_STATES
+
+    offsets = sim.index_drive + WHEEL_STATES * np.arange(sim.drive_layout.n_wheels)
+    return offsets + I_D, offsets + I_Q
+
+
+def test_the_currents_tolerance_sits_on_the_currents_only():
+    """solver.atol.currents [A] is on every motor's i_d and i_q and nowhere else; null gives
+    them the drive group's atol times the base current (the former default)."""
+    sim = build_simulation(load_scenario("edcs", [*CURVE_ENTRY, "solver.atol.currents=2.5"]))
+    plain = build_simulation(load_scenario("edcs", [*CURVE_ENTRY, "solver.atol.currents=null"]))
+    atol, rtol = sim.tolerance_arrays()
+    atol_plain, rtol_plain = plain.tolerance_arrays()
+    i_d, i_q = _current_states(sim)
+    assert i_d.size == i_q.size == 4  # module-a: four hub motors
+    assert np.all(atol[i_d] == 2.5) and np.all(atol[i_q] == 2.5)
+    base_current = float(plain.drive.drive_parameters().dcs.base_current.value)
+    assert np.all(atol_plain[i_q] == pytest.approx(plain.solver.atol_drive * base_current))
+    others = np.ones(atol.size, dtype=bool)
+    others[i_d] = others[i_q] = False
+    np.testing.assert_array_equal(atol[others], atol_plain[others])
+    np.testing.assert_array_equal(rtol, rtol_plain)
+
+
+def test_the_currents_tolerance_frees_the_steps_on_irregular_tangent():
+    """With the ESCS on irregular tangent track the q currents' former atol (0.135 A) set the
+    steps; the default 1.76 A (the spins' atol through the ESCS gain) takes fewer right-hand
+    sides at the same frictional energy (module-a, 2 s: 6197 against 4143 right-hand sides,
+    B1's energy 0.034 % apart)."""
+    runs = {}
+    for value in ("null", "1.76"):
+        sim = build_simulation(load_scenario("edcs", [
+            "vehicle.name=module-a", "track.curve=null", "duration=2.0",
+            f"solver.atol.currents={value}"]))
+        runs[value] = sim.run()
+    tight, default = runs["null"], runs["1.76"]
+    assert tight.attrs["status"] == default.attrs["status"] == "ok"
+    assert default.attrs["atol_currents"] == 1.76
+    assert default.attrs["n_rhs"] < 0.9 * tight.attrs["n_rhs"]
+    energy_tight, energy = bogie_energy(tight)["B1"], bogie_energy(default)["B1"]
+    assert energy == pytest.approx(energy_tight, rel=5e-3)

@@ -156,6 +156,7 @@ def build_simulation(scenario: Scenario) -> Simulation:
             atol_drive=scenario.solver.atol.drive,
             atol_axle_vertical_velocities=scenario.solver.atol.axle_vertical_velocities,
             atol_axle_roll_velocities=scenario.solver.atol.axle_roll_velocities,
+            atol_currents=scenario.solver.atol.currents,
             max_step=scenario.solver.max_step,
             position_column=scenario.solver.position_column,
         ),

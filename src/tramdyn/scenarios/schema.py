@@ -224,6 +224,15 @@ class ToleranceModel(_Model):
         description="axles' roll velocities [rad/s] (enter the lateral slip times the rolling "
         "radius); null: velocities",
     )
+    # The motor currents' atol [A]: the spins' 3e-4 rad/s carried through the ESCS's
+    # proportional gain into current, kp_ESCS / (n psi_m) x 3e-4 = 3e4 N m s / 5.12 N m/A x
+    # 3e-4 rad/s = 1.76 A (9 N m, 27 N at the rail; a current error dies within the 1 ms loop).
+    # The drive group's 3e-4 x 450 A = 0.135 A was 13 times tighter and set 92 % of the steps
+    # on irregular tangent track (issue 19, docs/model.md "Integration", bench_current_atol.py)
+    currents: float | None = Field(
+        1.76, ge=1e-9, le=1000.0,
+        description="motor currents i_d, i_q [A]; null: drive times the base current",
+    )
 
 
 class SolverModel(_Model):

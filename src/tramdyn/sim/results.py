@@ -406,6 +406,7 @@ STEP_ATTRS = (
     "n_accepted", "n_rejected", "n_factorizations", "n_landings", "n_edcs_redos", "min_step_s",
     "min_free_step_s", "max_step_s", "rtol", "atol_positions", "atol_velocities", "atol_spins",
     "atol_drive", "atol_axle_vertical_velocities", "atol_axle_roll_velocities",
+    "atol_currents",
     "max_step_setting_s", "position_column", "edcs_sample_time_s", "driver_sample_time_s",
 )
 

@@ -152,6 +152,9 @@ class SolverSpec:
     #: frictional energy: why it may not go looser (docs/model.md, "Integration")
     atol_axle_vertical_velocities: float | None = 2e-3
     atol_axle_roll_velocities: float | None = 3e-4
+    #: motor currents i_d, i_q [A] (None: ``atol_drive`` times the base current): the spins'
+    #: atol through the ESCS's gain, kp / (n psi_m) x 3e-4 rad/s = 1.76 A (scenario schema)
+    atol_currents: float | None = 1.76
     max_step: float = 2.5e-3  #: adaptive: longest step [s]
     min_step: float = 1e-8  #: adaptive: a rejected step below this stops the run [s]
     #: adaptive: W's column of the vehicle position s (:mod:`tramdyn.sim.adaptive`, "W"): the
@@ -186,6 +189,9 @@ class SolverSpec:
                 continue
             if not 1e-14 <= value <= 1.0:
                 raise InputError(f"solver.atol.{name[5:]}", value, "between 1e-14 and 1")
+        if self.atol_currents is not None and not 1e-9 <= self.atol_currents <= 1000.0:
+            raise InputError("solver.atol.currents", self.atol_currents,
+                             "between 1e-9 and 1000 A, or null")
         if not 1e-6 <= self.max_step <= 5e-3:
             raise InputError("solver.max_step", self.max_step, "between 1e-6 and 5e-3 s")
         if not 1e-12 <= self.min_step <= 1e-5:
@@ -1374,9 +1380,10 @@ class Simulation:
         ``atol_spins`` [rad/s] and no relative part (a spin's size is the rolling speed, its
         error matters against the creepage); vehicle position and speed: the position and
         velocity atol, no relative part (V enters every creepage); drive states:
-        ``atol_drive`` times each one's scale (the base current for the currents, 1 pu for the
-        current controllers' integral parts, the torque limit for the shaft integral, 1 rad/s
-        for its filtered speed difference) and ``rtol``; frictional and the motors' energies:
+        ``atol_drive`` times each one's scale (the currents: ``atol_currents`` [A], or, when
+        None, the base current times ``atol_drive``; 1 pu for the current controllers'
+        integral parts, the torque limit for the shaft integral, 1 rad/s for its filtered
+        speed difference) and ``rtol``; frictional and the motors' energies:
         not in the norm (atol inf): they integrate the others.
         """
         from tramdyn.drive.dcs import AXLE_STATES, I_D, I_Q, WHEEL_STATES, Z_D, Z_Q
@@ -1408,7 +1415,9 @@ class Simulation:
             atol[self.index_electrical : self.n_state] = np.inf
             for w in range(layout.n_wheels):
                 o = self.index_drive + WHEEL_STATES * w
-                atol[o + I_D] = atol[o + I_Q] = solver.atol_drive * base_current
+                atol[o + I_D] = atol[o + I_Q] = (solver.atol_drive * base_current
+                                                 if solver.atol_currents is None
+                                                 else solver.atol_currents)
                 atol[o + Z_D] = atol[o + Z_Q] = solver.atol_drive
             for a in range(layout.n_axles):
                 o = self.index_drive + layout.axle_start + AXLE_STATES * a
@@ -1711,6 +1720,8 @@ class Simulation:
             "atol_drive": solver.atol_drive,
             "atol_axle_vertical_velocities": solver.axle_vertical_velocity_tolerance,
             "atol_axle_roll_velocities": solver.axle_roll_velocity_tolerance,
+            "atol_currents": (solver.atol_currents if solver.atol_currents is not None
+                              else float("nan")),
             "max_step_setting_s": solver.max_step,
             "position_column": int(solver.position_column),
             "edcs_sample_time_s": run.sample_time,
