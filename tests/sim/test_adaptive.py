@@ -115,6 +115,7 @@ def _scaled(sim, factor):
         atol_drive=s.atol_drive * factor,
         atol_axle_vertical_velocities=s.axle_vertical_velocity_tolerance * factor,
         atol_axle_roll_velocities=s.axle_roll_velocity_tolerance * factor,
+        atol_currents=None if s.atol_currents is None else s.atol_currents * factor,
     )
     return sim
 
@@ -135,8 +136,8 @@ def curve_entry_reference():
 @pytest.mark.parametrize("method", ["ros2-adaptive", "ros34pw2-adaptive"])
 def test_tighter_tolerances_give_proportionally_smaller_errors(method, curve_entry_reference):
     """Ten times tighter tolerances: about ten times smaller frictional-energy error against
-    the tight rk4 run (measured 5.5 for ros2, 5.3 for ros34pw2; 9.2 and 14 on the model
-    before issue 16's data), and more steps."""
+    the tight rk4 run (measured 6.3 for ros2, 7.3 for ros34pw2 with the currents' own atol;
+    5.5 and 5.3 before it; 9.2 and 14 on the model before issue 16's data), and more steps."""
     reference = bogie_energy(curve_entry_reference)["B1"]
     errors, steps = [], []
     for factor in (1.0, 0.1):
