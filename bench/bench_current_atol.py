@@ -5,14 +5,17 @@ their own ``--reference-cache``).
 
 Run (from the repository root):
 
-    python bench/bench_current_atol.py --label default --cases tram35 --json J
-    python bench/bench_current_atol.py --atol-currents 1.76 --label iq1.76 --cases tram35 --json J
-    python bench/bench_current_atol.py --label default --cases e1 --json J --reference-cache R
+    python bench/bench_current_atol.py --atol-currents null --label default --cases tram35 --json J
+    python bench/bench_current_atol.py --label iq1.76 --cases tram35 --json J
+    python bench/bench_current_atol.py --label default --atol-currents null --cases e1 --json J \
+        --reference-cache R
+
+(``--atol-currents A`` is ``--set solver.atol.currents=A``; the label ``default`` of the results
+is the value before the setting, 0.135 A, i.e. ``null``.)
 """
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -20,7 +23,7 @@ if __package__ in (None, ""):
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import bench.bench_tolerance_groups as groups  # noqa: E402
-from bench.probe_drive_limit import set_current_atol  # noqa: E402
+from bench.probe_drive_limit import with_current_atol  # noqa: E402
 
 _case = groups.case
 
@@ -35,9 +38,4 @@ def case(short: str) -> tuple:
 groups.case = case
 
 if __name__ == "__main__":
-    pre = argparse.ArgumentParser(add_help=False)
-    pre.add_argument("--atol-currents", type=float)
-    known, rest = pre.parse_known_args()
-    if known.atol_currents is not None:
-        set_current_atol(known.atol_currents)
-    groups.main(rest)
+    groups.main(with_current_atol(sys.argv[1:]))

@@ -3,9 +3,9 @@ tangent): :mod:`bench.probe_step_limit` with the drive states named (wheel's i_d
 z_q; axle's ESCS integral and filter).
 
 Run (from the repository root): ``python bench/probe_drive_limit.py --set track.curve=null``
-(every option of probe_step_limit). ``--atol-currents A`` [A] sets the absolute tolerance of
-the motor currents i_d, i_q alone (the default: ``solver.atol.drive`` x the base current), by
-wrapping :meth:`Simulation.tolerance_arrays` (no source change, no recompilation).
+(every option of probe_step_limit). ``--atol-currents A`` is ``--set solver.atol.currents=A``
+[A], the motor currents' own tolerance (``null``: ``solver.atol.drive`` x the base current,
+0.135 A, the value before the setting).
 """
 
 from __future__ import annotations
@@ -42,33 +42,21 @@ def named_states(sim) -> dict[int, str]:
     return names
 
 
-def set_current_atol(amperes: float) -> None:
-    """Every Simulation built from now on: atol of i_d and i_q = ``amperes``."""
-    from tramdyn.drive.dcs import I_D, I_Q, WHEEL_STATES
-    from tramdyn.sim.simulation import Simulation
+def with_current_atol(argv: list[str]) -> list[str]:
+    """``argv`` with ``--atol-currents A`` turned into the scenario override
+    ``--set solver.atol.currents=A``."""
+    import argparse
 
-    arrays = Simulation.tolerance_arrays
-
-    def with_currents(self):
-        atol, rtol = arrays(self)
-        if self.drive.motors:
-            for w in range(self.drive_layout.n_wheels):
-                o = self.index_drive + WHEEL_STATES * w
-                atol[o + I_D] = atol[o + I_Q] = amperes
-        return atol, rtol
-
-    Simulation.tolerance_arrays = with_currents
+    pre = argparse.ArgumentParser(add_help=False)
+    pre.add_argument("--atol-currents")
+    known, rest = pre.parse_known_args(argv)
+    if known.atol_currents is not None:
+        rest += ["--set", f"solver.atol.currents={known.atol_currents}"]
+    return rest
 
 
 original = probe.state_names
 probe.state_names = named_states
 
 if __name__ == "__main__":
-    import argparse
-
-    pre = argparse.ArgumentParser(add_help=False)
-    pre.add_argument("--atol-currents", type=float)
-    known, rest = pre.parse_known_args()
-    if known.atol_currents is not None:
-        set_current_atol(known.atol_currents)
-    probe.main(rest)
+    probe.main(with_current_atol(sys.argv[1:]))
