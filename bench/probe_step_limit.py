@@ -11,7 +11,7 @@ Run (from the repository root, with the project's environment):
 
 ``--keep`` lists the components kept (alignment, vertical, cross_level, gauge; the others are
 zeroed, the per-rail columns recomputed from the components); ``--scale NAME=F`` multiplies one.
-The table is edited in place before the run (the right-hand side's arguments hold a view of
+The table is edited before the run (the right-hand side's spline table is made anew from it),
 it), so no source changes and no recompilation. ``--json`` appends the row to a results file.
 Counts are deterministic (machine-independent): they are the measure here.
 """
@@ -38,17 +38,17 @@ COMPONENT_NAMES = ("alignment", "vertical", "cross_level", "gauge")
 
 def edit_irregularity(sim, keep: list[str] | None, scale: dict[str, float]) -> None:
     """Zero the components not in ``keep`` and scale others, in place (rails recomputed)."""
-    from tramdyn.track.irregularity import rails_from_components
+    from tramdyn.track.irregularity import Irregularity, rails_from_components
 
     table = sim.irregularity.table
-    view = sim._args[22]  # the RHS's irregularity table (Simulation._arguments)
-    if not np.shares_memory(table, view):
-        raise SystemExit("the right-hand side does not hold a view of the irregularity table")
     for column, name in enumerate(COMPONENT_NAMES):
         if keep is not None and name not in keep:
             table[:, column] = 0.0
         table[:, column] *= scale.get(name, 1.0)
     table[:, 4:8] = np.column_stack(rails_from_components(*(table[:, c] for c in range(4))))
+    # the right-hand side reads the spline table (values and node slopes): anew from the edit
+    sim.irregularity = Irregularity(sim.irregularity.s_start, sim.irregularity.step, table)
+    sim._args = sim._arguments()
 
 
 def resample_irregularity(sim, step: float, node_stops: bool) -> None:

@@ -22,8 +22,7 @@ from tramdyn.track import (
     band_variance,
     erri_psd,
     interpolate_column,
-    interpolate_row,
-    interpolate_row_slope,
+    interpolate_rails,
     synthesize_erri,
 )
 from tramdyn.track.irregularity import erri_lines, synthesis_period
@@ -238,36 +237,72 @@ def test_rail_formulas_and_signs():
 # -- run-time interpolation -----------------------------------------------------------------
 
 
-def test_interpolation_matches_np_interp():
+def test_interpolation_is_the_clamped_cubic_spline():
+    """at(), interpolate_rails and interpolate_column give scipy's clamped cubic spline through
+    the samples inside the grid, and hold the end values outside."""
+    from scipy.interpolate import CubicSpline
+
     sample = Irregularity.from_erri("high", 60.0, seed=4, fade_in=5.0)
     sample = Irregularity(12.5, sample.step, sample.table)  # grid not starting at 0
+    spline = CubicSpline(sample.s, sample.table, axis=0, bc_type="clamped")
     rng = np.random.default_rng(0)
-    s = np.concatenate([rng.uniform(5.0, 80.0, 300), sample.s[[0, 7, -1]], [-1e3, 1e4]])
-    values = sample.at(s)
-    out = np.empty(len(COLUMNS))
-    for name in COLUMNS:
-        reference = np.interp(s, sample.s, sample.column(name))  # holds end values outside
-        np.testing.assert_allclose(getattr(values, name), reference, rtol=0, atol=1e-18)
-    for position in s[::7]:
-        interpolate_row(position, sample.s_start, sample.step, sample.table, out)
-        expected = [np.interp(position, sample.s, sample.column(name)) for name in COLUMNS]
-        np.testing.assert_allclose(out, expected, rtol=0, atol=1e-18)
+    inside = np.concatenate([rng.uniform(12.5, 72.5, 300), sample.s[[0, 7, -1]]])
+    values, slopes = sample.values_and_slopes(inside)
+    for j, name in enumerate(COLUMNS):
+        np.testing.assert_allclose(getattr(sample.at(inside), name), spline(inside)[:, j],
+                                   rtol=0, atol=1e-15)
+        np.testing.assert_allclose(slopes[j], spline(inside, 1)[:, j], rtol=0, atol=1e-13)
+    out, rail_slopes = np.empty(len(COLUMNS)), np.empty(len(COLUMNS))
+    table = sample.spline_table
+    for position in inside[::7]:
+        interpolate_rails(position, sample.s_start, sample.step, table, out, rail_slopes)
+        np.testing.assert_allclose(out, spline(position), rtol=0, atol=1e-15)
+        np.testing.assert_allclose(rail_slopes, spline(position, 1), rtol=0, atol=1e-13)
         assert interpolate_column(
-            position, sample.s_start, sample.step, sample.table, VERTICAL
-        ) == pytest.approx(expected[VERTICAL], abs=1e-18)
+            position, sample.s_start, sample.step, table, VERTICAL
+        ) == pytest.approx(spline(position)[VERTICAL], abs=1e-15)
+    for outside, row in ((-1e3, 0), (5.0, 0), (1e4, -1)):
+        interpolate_rails(outside, sample.s_start, sample.step, table, out, rail_slopes)
+        np.testing.assert_array_equal(out, sample.table[row])
+        assert np.all(rail_slopes == 0.0)
+        np.testing.assert_array_equal(np.array(sample.at(outside)), sample.table[row])
 
 
-def test_interpolation_slope():
+def test_rails_smooth_across_grid_points():
+    """Value, slope and curvature continuous at every grid point (the straight pieces' slopes
+    stepped there); the ends' slope is 0, as outside."""
     sample = Irregularity.from_erri("high", 40.0, seed=4)
-    out = np.empty(len(COLUMNS))
-    for position in (3.1, 17.6, 39.9):
-        interpolate_row_slope(position, sample.s_start, sample.step, sample.table, out)
-        row = int(position / sample.step)
-        expected = (sample.table[row + 1] - sample.table[row]) / sample.step
-        np.testing.assert_allclose(out, expected, rtol=1e-12, atol=1e-18)
-    for outside in (-1.0, 41.0):
-        interpolate_row_slope(outside, sample.s_start, sample.step, sample.table, out)
-        assert np.all(out == 0.0)
+    nodes = sample.s[1:-1]
+    for offset in (-1e-10, 1e-10):
+        values, slopes = sample.values_and_slopes(nodes + offset)
+        np.testing.assert_allclose(np.array(values).T, sample.table[1:-1], rtol=0, atol=1e-12)
+    h = 1e-5
+    below, above = sample.values_and_slopes(nodes - h)[1], sample.values_and_slopes(nodes + h)[1]
+    at_node = sample.values_and_slopes(nodes)[1]
+    scale = np.max(np.abs(sample.node_slopes), axis=0)
+    # slope continuous: the two sides differ by the curvature times 2h only
+    jump = np.abs(np.array(above) - np.array(below)).max(axis=1)
+    assert np.all(jump <= 1e-3 * scale + 1e-18)
+    # curvature continuous: the one-sided differences agree
+    left = (np.array(at_node) - np.array(below)) / h
+    right = (np.array(above) - np.array(at_node)) / h
+    curvature = np.abs(left).max(axis=1) + 1e-18
+    assert np.all(np.abs(right - left).max(axis=1) <= 1e-2 * curvature)
+    np.testing.assert_allclose(sample.node_slopes[[0, -1]], 0.0, atol=1e-18)
+
+
+def test_spline_error_on_a_three_metre_wave():
+    """The figure the module docstring quotes: (2π step / λ)⁴ / 360 of the amplitude at the
+    band's shortest wavelength, against the straight lines' 3.4 %."""
+    step, wavelength = 0.25, 3.0
+    s = np.arange(0.0, 300.0, step)
+    wave = np.sin(2 * np.pi * s / wavelength + 0.3)
+    zero = np.zeros_like(s)
+    sample = Irregularity.from_components(0.0, step, zero, wave, zero, zero)
+    x = np.linspace(100.0, 200.0, 20001)
+    error = np.max(np.abs(sample.at(x).vertical - np.sin(2 * np.pi * x / wavelength + 0.3)))
+    assert error == pytest.approx((2 * np.pi * step / wavelength) ** 4 / 360, rel=0.05)
+    assert error < 1e-2 * (np.pi * step / wavelength) ** 2 / 2
 
 
 def test_one_km_well_under_a_second():

@@ -203,7 +203,14 @@ class ToleranceModel(_Model):
 
     positions: float = Field(3e-6, ge=1e-14, le=1.0, description="body coordinates [m, rad]")
     velocities: float = Field(1e-4, ge=1e-14, le=1.0, description="body velocities [m/s, rad/s]")
-    spins: float = Field(3e-4, ge=1e-14, le=1.0, description="wheel spins [rad/s]")
+    # The spins' 1e-3 rad/s moves the tread's slip by 3.3e-4 m/s (creepage 3e-5 at 10 m/s).
+    # Measured against rk4 at 1/24 ms with the spline rails (issue 19, bench/probe notes in
+    # docs/model.md "Integration"): 3e-4 (the velocities' 1e-4 m/s of slip) -> 6e-4 -> 1e-3
+    # took 89,349 -> 74,020 -> 70,123 right-hand sides in 15 s of tram35 edcs (module-a
+    # 56,479 -> 49,229 -> 47,725, IRW tangent seed 1 35,350 -> 33,715 at 1e-3) at energies
+    # within 0.09 % (edcs) and 1.7 % (tangent seeds 1-3, as at 3e-4); at 3e-3 the roll and
+    # lateral velocities set the steps instead (no fewer, on the former rails)
+    spins: float = Field(1e-3, ge=1e-14, le=1.0, description="wheel spins [rad/s]")
     drive: float = Field(
         3e-4, ge=1e-14, le=1.0, description="drive states, fraction of each one's scale [-]"
     )
@@ -224,13 +231,15 @@ class ToleranceModel(_Model):
         description="axles' roll velocities [rad/s] (enter the lateral slip times the rolling "
         "radius); null: velocities",
     )
-    # The motor currents' atol [A]: the spins' 3e-4 rad/s carried through the ESCS's
-    # proportional gain into current, kp_ESCS / (n psi_m) x 3e-4 = 3e4 N m s / 5.12 N m/A x
-    # 3e-4 rad/s = 1.76 A (9 N m, 27 N at the rail; a current error dies within the 1 ms loop).
-    # The drive group's 3e-4 x 450 A = 0.135 A was 13 times tighter and set 92 % of the steps
-    # on irregular tangent track (issue 19, docs/model.md "Integration", bench_current_atol.py)
+    # The motor currents' atol [A]: the spins' 1e-3 rad/s carried through the ESCS's
+    # proportional gain into current, kp_ESCS / (n psi_m) x 1e-3 = 3e4 N m s / 5.12 N m/A x
+    # 1e-3 rad/s = 5.86 A (30 N m, 91 N at the rail; a current error dies within the 1 ms loop).
+    # The drive group's 3e-4 x 450 A = 0.135 A was 13 times tighter than the 1.76 A of the
+    # spins' former 3e-4 and set 92 % of the steps on irregular tangent track (issue 19,
+    # docs/model.md "Integration", bench_current_atol.py); 5.86 against 1.76 A: 0.3 % fewer
+    # right-hand sides, the same energies (the spins, not the currents, set the steps now)
     currents: float | None = Field(
-        1.76, ge=1e-9, le=1000.0,
+        5.86, ge=1e-9, le=1000.0,
         description="motor currents i_d, i_q [A]; null: drive times the base current",
     )
 

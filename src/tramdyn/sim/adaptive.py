@@ -30,6 +30,8 @@ without entering the factorisation), renewed with the Jacobian and, alone (one r
 no factorisation), after every step landing on a position stop, where the rails' slopes step.
 Without it ROS2's order-1 estimate on irregular track is dominated by the missing term, about
 ten times the error it is meant to measure (``bench/probe_w_position.py``: J f against W f).
+The rails' slopes change along s, so the column is renewed every ``position_interval`` (2 ms)
+as well (:data:`CONTROLLER`).
 With it, against rk4 at 1/24 ms (``bench/bench_tolerance_groups.py``, the default against
 ``--set solver.position_column=false``; docs/model.md, "Integration"), the right-hand sides per
 simulated second fall 1.7x (tram35 ``edcs``), 2.0x (module-a) and 2.4x (IRW tangent, seeds
@@ -59,11 +61,11 @@ Stops. A step never passes a *stop*; it is shortened to end on it:
 - the end of the run;
 - discontinuities of the right-hand side: the vehicle positions at which any body's track frame
   passes a segment boundary of the layout (curvature steps of curves without transition, ends of
-  clothoids and cant ramps), at which an axle passes a grid point of the irregularity (the rails
-  are linear between them, so their slopes step), and the edges of position-based torque-program
-  windows; the edges of time-based windows. A step ends a hair (``MARGIN``) before such a stop,
-  and the next starts a hair after it, so that no stage of either step evaluates the
-  right-hand side on the wrong side (the last stage sits at the step's end);
+  clothoids and cant ramps) and the edges of position-based torque-program windows; the edges
+  of time-based windows (the irregularity's rails are a C2 cubic spline: no stops there). A
+  step ends a hair (``MARGIN``) before such a stop, and the next starts a hair after it, so
+  that no stage of either step evaluates the right-hand side on the wrong side (the last stage
+  sits at the step's end);
 - EDCS sample instants, see below.
 
 Records at the output rate are at exact output times, by dense output (the cubic Hermite
@@ -179,7 +181,17 @@ ROS34PW2_EMBEDDED = (
 #:   −7 to −22 %, cost +13 to +16 %), the PI controller (rejections ÷11 to ÷27, cost +22 to
 #:   +29 %): none pays, a rejection costing
 #:   about one right-hand side and one or two factorisations (bench/results/w_position_column.json);
-#: - ``position_refresh`` 0 renews the position column with the Jacobian only (measured: above).
+#: - ``position_refresh`` 0 renews the position column with the Jacobian only (measured: above);
+#: - ``position_interval``: the column is renewed (one right-hand side) at least this often [s].
+#:   The rails are a cubic spline (:mod:`tramdyn.track.irregularity`), so their slopes, and
+#:   the column, change all along s, where the straight pieces before kept them between the
+#:   grid points the steps landed on. Measured (``bench/probe_w_position.py`` does the same
+#:   with the old rails; right-hand sides in 15 s ``edcs`` tram35 / module-a, 10 s IRW tangent
+#:   seed 1, against rk4 at 1/24 ms): with the Jacobian only (every 0.1 s) 115,291 / 87,843 /
+#:   71,902, every step 117,080 / 68,662 / 43,530, every 2 ms 89,349 / 56,479 / 35,350, and
+#:   every 1 ms no fewer (seeds 2, 3: 36,014, 40,577 against 33,440, 37,432); energies within
+#:   the same 0.07 % (``edcs``) and 0.4-2.0 % (seeds 1-3, the spread of the IRW tangent's own
+#:   sensitivity: seed 3's B1 -1.7, -1.8 and -2.0 % at 2, 1 and 0 ms).
 CONTROLLER = {
     "refactor_up": 1.0001,
     "refactor_down": 0.9999,
@@ -195,6 +207,7 @@ CONTROLLER = {
     "hold_shrink": 0.9,
     "position_landing_factor": 1.0,
     "position_refresh": 1.0,
+    "position_interval": 0.002,
 }
 #: a step ends this far before a discontinuity and the next starts this far after it [s]
 MARGIN = 1e-9
@@ -218,7 +231,8 @@ A_MIN_FREE_STEP = 8  #: smallest accepted step that was not shortened to a stop 
 A_DRIVER_NEXT = 9  #: index k of the speed-profile driver's next sample, at k · P_DRIVER_TIME
 A_HELD_TIME = 10  #: time the state was held standing at stops [s]
 A_PREVIOUS_NORM = 11  #: error norm of the last accepted step (0: none yet)
-N_CONTROL = 12
+A_POSITION_TIME = 12  #: time W's position column was last renewed [s]
+N_CONTROL = 13
 
 # settings array (read only)
 P_MAX_STEP = 0  #: [s]
@@ -241,7 +255,8 @@ P_PI_PREVIOUS = 16  #: controller exponent on the previous accepted step's norm,
 P_HOLD_SHRINK = 17
 P_POSITION_LANDING_FACTOR = 18  #: the proposal after a step landing on a position stop, times
 P_POSITION_REFRESH = 19  #: 1: W's position column (if on) anew after a position stop
-N_SETTINGS = 20
+P_POSITION_INTERVAL = 20  #: longest time between renewals of W's position column [s]
+N_SETTINGS = 21
 CONTROLLER_SLOTS = {
     "refactor_up": P_REFACTOR_UP, "refactor_down": P_REFACTOR_DOWN,
     "filter_error": P_FILTER_ERROR, "rejections_renew": P_REJECTIONS_RENEW,
@@ -250,6 +265,7 @@ CONTROLLER_SLOTS = {
     "pi_previous": P_PI_PREVIOUS, "hold_shrink": P_HOLD_SHRINK,
     "position_landing_factor": P_POSITION_LANDING_FACTOR,
     "position_refresh": P_POSITION_REFRESH,
+    "position_interval": P_POSITION_INTERVAL,
 }
 
 # columns of the optional step log (one row per attempt, while it has room)
@@ -698,6 +714,7 @@ def _prepare_matrices(t, h, landing, state, k1, args, diagnostics, blocks, jacob
                          torque_limit)
         compute_jacobian(t, state, k1, args, blocks, counters, diagnostics)
         control[A_JACOBIAN_TIME] = t
+        control[A_POSITION_TIME] = t
         control[A_FORCE_JACOBIAN] = 0.0
         factor_blocks(gamma * h, blocks, counters)
         control[A_FACTOR_STEP] = h
@@ -1022,6 +1039,12 @@ def run_adaptive(
                 and settings[P_POSITION_REFRESH] != 0.0):
             # past a position stop the rails' slopes have stepped: W's position column anew
             position_column(t, state, k1, args, blocks, counters)
+            control[A_POSITION_TIME] = t
+        elif (blocks[25][0] >= 0
+              and t - control[A_POSITION_TIME] >= settings[P_POSITION_INTERVAL]):
+            # the rails' slopes change along s (the spline): the column follows them
+            position_column(t, state, k1, args, blocks, counters)
+            control[A_POSITION_TIME] = t
         # -- derailment criterion: Y/Q over the distance run ---------------------------------
         if derailed(diagnostics, safety, abs(state[safety[3]]) * h):
             return t, record_index, 3

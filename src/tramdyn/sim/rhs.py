@@ -65,7 +65,7 @@ from tramdyn.sim.frames import (  # noqa: F401 (F_*, N_FRAME_COLUMNS: the frames
     rest_velocities,
 )
 from tramdyn.sim.inline import inline_kernel
-from tramdyn.track.irregularity import interpolate_row, interpolate_row_slope
+from tramdyn.track.irregularity import interpolate_rails
 from tramdyn.vehicle.model import (
     BODY_AXLE,
     DOF_PITCH,
@@ -304,9 +304,8 @@ def axle_contact(a, s_vehicle, V, q, v, spin, bodies, axles, contact, irregulari
     dy = frames[b, F_DY] + frame_yaw_rate * x
     dz = frames[b, F_DZ]
     s_axle = s_vehicle + bodies.x0[b]
-    interpolate_row(s_axle, irregularity.start, irregularity.step, irregularity.table, rails)
-    interpolate_row_slope(
-        s_axle, irregularity.start, irregularity.step, irregularity.table, rail_slopes
+    interpolate_rails(
+        s_axle, irregularity.start, irregularity.step, irregularity.table, rails, rail_slopes
     )
     droll = frames[b, F_DROLL]
     forward = V + frames[b, F_DX] - frame_yaw_rate * y

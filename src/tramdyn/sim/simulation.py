@@ -134,11 +134,12 @@ class SolverSpec:
     #: 10 m/s, 5 % of an IRW's creepages on tangent track; the axles' vertical and roll
     #: velocities (the Hertz contact modes) set the step with it
     atol_velocities: float = 1e-4
-    atol_spins: float = 3e-4  #: wheel spins [rad/s] (a creepage of 1e-5 at 10 m/s)
+    #: wheel spins [rad/s] (a creepage of 3e-5 at 10 m/s; measured: the scenario schema)
+    atol_spins: float = 1e-3
     atol_drive: float = 3e-4  #: drive states, as a fraction of each one's scale [-]
     #: the axles' vertical velocities [m/s] and roll velocities [rad/s] (None:
     #: ``atol_velocities``). Each velocity's atol is the one that moves the slip velocity at a
-    #: tread contact by about 1e-4 m/s, as the spins' 3e-4 rad/s at the rolling radius
+    #: tread contact by about 1e-4 m/s, as the spins' former 3e-4 rad/s at the rolling radius
     #: (0.33 m) does: the roll rate slides the contact point sideways at r0 Ω_x (3e-4 rad/s),
     #: the vertical velocity enters the slip only times sin γ, 0.050 on the tram wheel's tread
     #: (2e-3 m/s; its other effect, on the normal force, goes through the approach, which the
@@ -153,8 +154,8 @@ class SolverSpec:
     atol_axle_vertical_velocities: float | None = 2e-3
     atol_axle_roll_velocities: float | None = 3e-4
     #: motor currents i_d, i_q [A] (None: ``atol_drive`` times the base current): the spins'
-    #: atol through the ESCS's gain, kp / (n psi_m) x 3e-4 rad/s = 1.76 A (scenario schema)
-    atol_currents: float | None = 1.76
+    #: atol through the ESCS's gain, kp / (n psi_m) x 1e-3 rad/s = 5.86 A (scenario schema)
+    atol_currents: float | None = 5.86
     max_step: float = 2.5e-3  #: adaptive: longest step [s]
     min_step: float = 1e-8  #: adaptive: a rejected step below this stops the run [s]
     #: adaptive: W's column of the vehicle position s (:mod:`tramdyn.sim.adaptive`, "W"): the
@@ -642,7 +643,7 @@ class Simulation:
             tuple(self.layout.arrays),
             float(irregularity.s_start),
             float(irregularity.step),
-            np.ascontiguousarray(irregularity.table[:, :8]),
+            irregularity.spline_table,
             bool(drive.motors),
             int(self.index_drive),
             int(self.drive_layout.size),
@@ -1429,9 +1430,11 @@ class Simulation:
         """(vehicle positions [m], times [s]) at which the right-hand side is not smooth.
 
         Positions: where any body's track frame (at s + x0 of the body) passes a segment
-        boundary of the layout, where an axle passes a grid point of the irregularity (linear
-        between them), and the edges of position-based torque-program windows (with their
-        ramps' ends); times: the same edges of time-based windows. Sorted, unique.
+        boundary of the layout, and the edges of position-based torque-program windows (with
+        their ramps' ends); times: the same edges of time-based windows. Sorted, unique. The
+        irregularity adds none: its rails are a C2 cubic spline
+        (:mod:`tramdyn.track.irregularity`; the straight pieces before stepped the rails'
+        slopes at every grid point, where the steps had to land).
         """
         from tramdyn.drive.torque_program import A_BASIS, BASIS_TIME
 
@@ -1450,18 +1453,6 @@ class Simulation:
                 times.append(np.array(edges))
             else:
                 positions.append(np.array(edges))
-        irregularity = self.irregularity
-        table = np.asarray(irregularity.table)
-        if table.size and np.any(table[:, :8] != 0.0):
-            # the rails are linear between the grid points: their slopes (and so the contact
-            # velocities) step where an axle passes one. Landing there matters: tangent, IRW,
-            # seed 2, default tolerances: B2 frictional energy −16.7 % against rk4 at 1/24 ms
-            # without, +1.4 % with (docs/performance.md)
-            nodes = float(irregularity.s_start) + float(irregularity.step) * np.arange(
-                table.shape[0]
-            )
-            axles = np.unique(np.asarray(self.vehicle.body_x0)[self.vehicle.axle_body])
-            positions.append((nodes[:, None] - axles[None, :]).ravel())
         position_stops = np.unique(np.concatenate(positions))
         time_stops = np.unique(np.concatenate(times)) if times else np.zeros(0)
         return position_stops, time_stops[time_stops > 0.0]

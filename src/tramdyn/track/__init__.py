@@ -6,7 +6,7 @@
   (:func:`route_from_items`), a curvature CSV (:func:`route_from_csv`) or a plan polyline
   (:func:`route_from_polyline`).
 - :mod:`tramdyn.track.irregularity`: :class:`Irregularity` on an even grid (ERRI B176
-  synthesis, CSV contract), numba kernels :func:`interpolate_row`, :func:`interpolate_column`.
+  synthesis, CSV contract), numba kernels :func:`interpolate_rails`, :func:`interpolate_column`.
 - :mod:`tramdyn.track.erri`: the ERRI B176 spectra and Welch helpers.
 - :mod:`tramdyn.track.plotting`: figures (imports matplotlib when called).
 """
@@ -38,8 +38,7 @@ from tramdyn.track.irregularity import (
     IrregularityValues,
     components_from_rails,
     interpolate_column,
-    interpolate_row,
-    interpolate_row_slope,
+    interpolate_rails,
     rails_from_components,
     synthesize_erri,
 )
@@ -98,8 +97,7 @@ __all__ = [
     "erri_psd",
     "erri_psd_integral",
     "interpolate_column",
-    "interpolate_row",
-    "interpolate_row_slope",
+    "interpolate_rails",
     "octave_band_ratios",
     "octave_bands",
     "rails_from_components",

@@ -37,9 +37,20 @@ FFT (the same numbers as the direct sum, in O(n log n)). Consequences:
 
 A fade-in (raised cosine over ``fade_in`` metres) makes the run start on perfect track.
 
-Run time: :func:`interpolate_row` / :func:`interpolate_column` (numba) interpolate linearly on
-the even grid in O(1); before the first and after the last sample the end values are held, so
-the rails never step.
+Run time: the rails between the grid points are the clamped cubic spline through the samples
+(C2: position, slope and curvature continuous; slope 0 at both ends, where the values are held
+beyond, so the rails never step). :attr:`Irregularity.spline_table` holds the node values and
+the spline's node slopes, and :func:`interpolate_rails` / :func:`interpolate_column` (numba)
+evaluate the cubic Hermite piece of a row in O(1). Why a spline and not the straight lines of
+the samples: between straight pieces the rails' slopes, and so the contact velocities V·z',
+step at every grid point (every 25 ms per axle at 10 m/s with the 0.25 m grid), an excitation
+the ERRI band (3-150 m, below 3.3 Hz at 10 m/s) does not contain; it rang the axles' ~300 Hz
+Hertz-contact modes, made B1's single-wheel peak lateral forces on irregular tangent track
+depend on the step (up to 30 % off rk4 at 1/24 ms with the default solver) and made the
+error-controlled steps land on every grid point (issue 19, docs/model.md "Integration"). The
+spline's own error on a wave of wavelength λ is about (2π · step / λ)⁴ / 360 of its amplitude
+(2.1e-4 at 3 m with 0.25 m, tests/track), against the straight lines' (π · step / λ)² / 2
+(3.4 %).
 """
 
 from __future__ import annotations
@@ -84,7 +95,7 @@ DEFAULT_FADE_IN = 20.0
 DEFAULT_MIN_PERIOD = 8192.0
 #: Largest number of grid points of a synthesis period (memory bound, ~4000 km at 0.25 m).
 MAX_GRID_POINTS = 2**24
-#: Fewest rows an irregularity table may have (linear interpolation needs two).
+#: Fewest rows an irregularity table may have (a spline piece needs two).
 MIN_ROWS = 2
 
 
@@ -117,34 +128,53 @@ def _grid_position(s, s_start, step, n_rows):
 
 
 @kernel
-def interpolate_column(s, s_start, step, table, column):
-    """Value of one ``column`` of ``table`` at s [m]: linear on the even grid, O(1)."""
-    row, fraction = _grid_position(s, s_start, step, table.shape[0])
-    return table[row, column] + fraction * (table[row + 1, column] - table[row, column])
+def _hermite(table, row, fraction, step, column, n_columns):
+    """Value and d/ds of the cubic Hermite piece of ``column`` between ``row`` and ``row`` + 1:
+    the node values are ``table[:, column]``, the node slopes ``table[:, n_columns + column]``."""
+    u = fraction
+    u2 = u * u
+    u3 = u2 * u
+    p0 = table[row, column]
+    p1 = table[row + 1, column]
+    m0 = table[row, n_columns + column] * step
+    m1 = table[row + 1, n_columns + column] * step
+    value = ((2.0 * u3 - 3.0 * u2 + 1.0) * p0 + (u3 - 2.0 * u2 + u) * m0
+             + (-2.0 * u3 + 3.0 * u2) * p1 + (u3 - u2) * m1)
+    slope = ((6.0 * u2 - 6.0 * u) * p0 + (3.0 * u2 - 4.0 * u + 1.0) * m0
+             + (-6.0 * u2 + 6.0 * u) * p1 + (3.0 * u2 - 2.0 * u) * m1) / step
+    return value, slope
 
 
 @kernel
-def interpolate_row(s, s_start, step, table, out):
-    """All columns of ``table`` at s [m] into ``out`` (length = number of columns)."""
-    row, fraction = _grid_position(s, s_start, step, table.shape[0])
-    for column in range(table.shape[1]):
-        low = table[row, column]
-        out[column] = low + fraction * (table[row + 1, column] - low)
+def interpolate_column(s, s_start, step, spline_table, column):
+    """Value of one ``column`` at s [m]: the cubic spline on the even grid, O(1).
+    ``spline_table`` is :attr:`Irregularity.spline_table` (node values, then node slopes)."""
+    n_columns = spline_table.shape[1] // 2
+    row, fraction = _grid_position(s, s_start, step, spline_table.shape[0])
+    value, _ = _hermite(spline_table, row, fraction, step, column, n_columns)
+    return value
 
 
 @kernel
-def interpolate_row_slope(s, s_start, step, table, out):
-    """d/ds of every column at s [1 or rad/m] into ``out``: the slope of the linear piece
-    (0 outside the table, where the values are held)."""
-    n_rows = table.shape[0]
+def interpolate_rails(s, s_start, step, spline_table, out, slopes):
+    """Every column at s [m] into ``out`` and its d/ds [1 or rad/m] into ``slopes`` (length
+    ``out.size`` <= the table's columns): the cubic spline; outside the grid the end values are
+    held (slope 0, which the clamped spline meets at both ends)."""
+    n_columns = spline_table.shape[1] // 2
+    n_rows = spline_table.shape[0]
     position = (s - s_start) / step
-    if position < 0.0 or position >= n_rows - 1:
-        for column in range(table.shape[1]):
-            out[column] = 0.0
+    if position <= 0.0 or position >= n_rows - 1:
+        row = 0 if position <= 0.0 else n_rows - 1
+        for column in range(out.shape[0]):
+            out[column] = spline_table[row, column]
+            slopes[column] = 0.0
         return
     row = int(position)
-    for column in range(table.shape[1]):
-        out[column] = (table[row + 1, column] - table[row, column]) / step
+    fraction = position - row
+    for column in range(out.shape[0]):
+        out[column], slopes[column] = _hermite(
+            spline_table, row, fraction, step, column, n_columns
+        )
 
 
 # -- synthesis ----------------------------------------------------------------------------------
@@ -295,8 +325,8 @@ class Irregularity:
     """Irregularity of both rails on an even grid ``s = s_start + i · step``.
 
     ``table`` has one row per grid point and the columns :data:`COLUMNS` (the four components,
-    then the four per-rail displacements). Numba callers pass ``(s_start, step, table)`` to
-    :func:`interpolate_row` / :func:`interpolate_column`.
+    then the four per-rail displacements). Numba callers pass ``(s_start, step,
+    spline_table)`` to :func:`interpolate_rails` / :func:`interpolate_column`.
     """
 
     def __init__(
@@ -325,6 +355,8 @@ class Irregularity:
         if not np.all(np.isfinite(table)):
             raise InputError("irregularity table", "non-finite values", "finite numbers")
         self.table = table
+        self._node_slopes: np.ndarray | None = None
+        self._spline_table: np.ndarray | None = None
         self.source = source
         self.level = level
         self.seed = seed
@@ -400,8 +432,8 @@ class Irregularity:
         band:
             (shortest, longest) wavelength [m]; shortest > 2 step.
         step:
-            Grid step [m]. Linear interpolation between samples loses about
-            (π step / wavelength)² / 2 of the amplitude midway (3.4 % at 3 m with 0.25 m).
+            Grid step [m]. The run-time cubic spline between samples is off by about
+            (2π step / wavelength)⁴ / 360 of the amplitude (2.1e-4 at 3 m with 0.25 m).
         fade_in:
             Length [m] of the raised-cosine ramp from perfect track at s = 0; 0 for none.
         min_period:
@@ -494,13 +526,49 @@ class Irregularity:
         return self.table[:, COLUMNS.index(name)]
 
     def at(self, s: float | np.ndarray) -> IrregularityValues:
-        """All columns at positions ``s`` [m] (linear interpolation, end values held)."""
+        """All columns at positions ``s`` [m]: the run-time cubic spline (end values held)."""
+        values, _ = self.values_and_slopes(s)
+        return IrregularityValues(*values)
+
+    def values_and_slopes(self, s: float | np.ndarray) -> tuple[list, list]:
+        """(values, d/ds) of every column at positions ``s`` [m], each a list of arrays shaped
+        like ``s``: the cubic Hermite pieces of :func:`interpolate_rails`, vectorised."""
         positions = np.asarray(s, dtype=float)
         position = (positions.ravel() - self.s_start) / self.step
         row = np.clip(np.floor(position), 0, self.n_rows - 2).astype(np.intp)
-        fraction = np.clip(position - row, 0.0, 1.0)[:, None]
-        values = self.table[row] + fraction * (self.table[row + 1] - self.table[row])
-        return IrregularityValues(*(values[:, j].reshape(positions.shape) for j in range(8)))
+        u = np.clip(position - row, 0.0, 1.0)[:, None]
+        inside = ((position > 0.0) & (position < self.n_rows - 1))[:, None]
+        p0, p1 = self.table[row], self.table[row + 1]
+        m0 = self.node_slopes[row] * self.step
+        m1 = self.node_slopes[row + 1] * self.step
+        u2, u3 = u * u, u * u * u
+        values = ((2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * m0
+                  + (-2 * u3 + 3 * u2) * p1 + (u3 - u2) * m1)
+        slopes = ((6 * u2 - 6 * u) * p0 + (3 * u2 - 4 * u + 1) * m0
+                  + (-6 * u2 + 6 * u) * p1 + (3 * u2 - 2 * u) * m1) / self.step
+        slopes = np.where(inside, slopes, 0.0)
+        shape = positions.shape
+        return ([values[:, j].reshape(shape) for j in range(len(COLUMNS))],
+                [slopes[:, j].reshape(shape) for j in range(len(COLUMNS))])
+
+    @property
+    def node_slopes(self) -> np.ndarray:
+        """d/ds of every column at the grid points [1 or rad/m]: the clamped cubic spline
+        through the samples (slope 0 at both ends, where the values are held beyond)."""
+        if self._node_slopes is None:
+            from scipy.interpolate import CubicSpline
+
+            spline = CubicSpline(self.s, self.table, axis=0, bc_type="clamped")
+            self._node_slopes = np.ascontiguousarray(spline(self.s, 1))
+        return self._node_slopes
+
+    @property
+    def spline_table(self) -> np.ndarray:
+        """The run-time table (rows × 2 · columns): the node values (:data:`COLUMNS`), then
+        their node slopes (:attr:`node_slopes`), for :func:`interpolate_rails`."""
+        if self._spline_table is None:
+            self._spline_table = np.ascontiguousarray(np.hstack([self.table, self.node_slopes]))
+        return self._spline_table
 
     def rms(self) -> dict[str, float]:
         """Root mean square of every column over the grid (m, cross_level in rad)."""
