@@ -12,7 +12,7 @@ Run (from the repository root, with the project's environment):
 ``--keep`` lists the components kept (alignment, vertical, cross_level, gauge; the others are
 zeroed, the per-rail columns recomputed from the components); ``--scale NAME=F`` multiplies one.
 The table is edited before the run (the right-hand side's spline table is made anew from it),
-it), so no source changes and no recompilation. ``--json`` appends the row to a results file.
+so no source changes and no recompilation. ``--json`` appends the row to a results file.
 Counts are deterministic (machine-independent): they are the measure here.
 """
 
