@@ -29,7 +29,7 @@ from tramdyn.track import (  # noqa: E402
     TrackLayout,
     Transition,
     band_variance,
-    interpolate_row,
+    interpolate_rails,
     octave_band_ratios,
     track_state,
 )
@@ -215,11 +215,11 @@ def _many_track_states(s, arrays_start, k, dk, c, dc, h, x, y):
 
 
 @numba.njit
-def _many_interpolations(s, s_start, step, table, out):
+def _many_interpolations(s, s_start, step, table, out, slopes):
     total = 0.0
     for j in range(s.shape[0]):
-        interpolate_row(s[j], s_start, step, table, out)
-        total += out[0]
+        interpolate_rails(s[j], s_start, step, table, out, slopes)
+        total += out[0] + slopes[0]
     return total
 
 
@@ -253,10 +253,14 @@ def timing() -> None:
     _many_track_states(s[:10], *layout.arrays)
     seconds = best(lambda: _many_track_states(s, *layout.arrays))
     print(f"- `track_state` (numba, mixed segments incl. clothoid): {seconds:.3f} µs per call")
-    out = np.empty(8)
-    _many_interpolations(s[:10], sample.s_start, sample.step, sample.table, out)
-    seconds = best(lambda: _many_interpolations(s, sample.s_start, sample.step, sample.table, out))
-    print(f"- `interpolate_row` (numba, 8 columns): {seconds:.3f} µs per call")
+    out, slopes = np.empty(8), np.empty(8)
+    table = sample.spline_table
+    _many_interpolations(s[:10], sample.s_start, sample.step, table, out, slopes)
+    seconds = best(
+        lambda: _many_interpolations(s, sample.s_start, sample.step, table, out, slopes)
+    )
+    print(f"- `interpolate_rails` (numba, cubic spline, 8 columns and their slopes): "
+          f"{seconds:.3f} µs per call")
 
 
 if __name__ == "__main__":

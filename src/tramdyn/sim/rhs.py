@@ -121,7 +121,7 @@ C_POISSON = 5
 C_FRICTION = 6
 C_DAMPING_RATIO = 7
 
-# columns of the rail irregularity row and its slopes (``interpolate_row``)
+# columns of the rail irregularity row and its slopes (``interpolate_rails``)
 R_LEFT_LATERAL = 4
 R_LEFT_VERTICAL = 5
 R_RIGHT_LATERAL = 6
