@@ -65,7 +65,6 @@ from dataclasses import dataclass, field
 
 import numba
 import numpy as np
-from scipy.optimize import brentq
 
 from tramdyn.errors import ComputationError, InputError
 from tramdyn.kernel import kernel
@@ -1491,6 +1490,8 @@ class ContactGeometry:
                 raise ComputationError(
                     f"rigid contact: no roll within ±{bound} rad balances the wheels at y = {y} m"
                 )
+            from scipy.optimize import brentq  # here: 0.6 s of import a warm run does not need
+
             roll = float(brentq(roll_residual, lo, hi, xtol=1e-13, rtol=1e-12))
         u_l, t_l, _ = self.wheel_pose(y, 0.0, roll, "left")
         u_r, t_r, _ = self.wheel_pose(y, 0.0, roll, "right")

@@ -14,7 +14,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import root
 
 from tramdyn.contact.creep_force import CREEP_LAW_NAMES
 from tramdyn.contact.creepage import SIDE_LEFT, SIDE_RIGHT
@@ -285,6 +284,8 @@ def contact_case(
     x0 = [(z_guess - rigid.z) * 1e3, 0.0] + ([0.0] if free_rolling else [])
     # The residual is smooth only down to the sampling of the profiles (sub-micrometre), so
     # judge convergence by the force balance itself: 1e-5 of the wheel load.
+    from scipy.optimize import root  # here: 0.6 s of import a warm run does not need
+
     solution = root(residual, x0, method="hybr", options={"xtol": 1e-12})
     if np.max(np.abs(residual(solution.x))) > 1e-5:
         solution = root(residual, solution.x, method="lm", options={"xtol": 1e-14})

@@ -21,10 +21,12 @@ concave (wheel flange root), as Hertz theory needs it.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-from scipy.interpolate import CubicSpline
+
+if TYPE_CHECKING:  # scipy.interpolate is imported where the splines are made: 0.5 s of start-up
+    from scipy.interpolate import CubicSpline
 
 from tramdyn.errors import InputError
 
@@ -67,6 +69,17 @@ class Profile:
         default=None, init=False, repr=False, compare=False
     )
 
+    def __getstate__(self) -> dict:
+        # the splines are a cache: pickled without them (a cached contact geometry then loads
+        # without importing scipy.interpolate, 0.5 s of every warm start)
+        state = dict(self.__dict__)
+        state["_spline"] = None
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        for key, value in state.items():
+            object.__setattr__(self, key, value)
+
     def __post_init__(self) -> None:
         y = np.asarray(self.y, dtype=float).ravel()
         z = np.asarray(self.z, dtype=float).ravel()
@@ -87,6 +100,8 @@ class Profile:
 
     def _splines(self) -> tuple[CubicSpline, CubicSpline, float]:
         if self._spline is None:
+            from scipy.interpolate import CubicSpline
+
             s = self.arc_length
             keep = np.concatenate(([True], np.diff(s) > 1e-12))
             s, y, z = s[keep], self.y[keep], self.z[keep]

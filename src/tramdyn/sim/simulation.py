@@ -18,7 +18,6 @@ from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
-from scipy.optimize import root
 
 from tramdyn.contact.creep_force import CREEP_LAW_NAMES
 from tramdyn.contact.geometry import ContactGeometry, GridSetup, TrackSetup, WheelsetSetup
@@ -911,6 +910,10 @@ class Simulation:
         # guess of V over the contact's rolling radius took hybr 4 times the evaluations to a
         # 1e-6 g end point on tram35, against 1e-11 g from V / r0)
         x0 = np.concatenate([self.static_first_guess(state0)[free] * 1e3, np.zeros(len(spins))])
+        # imported here: scipy.optimize costs 0.6 s of every start, and a warm start reads the
+        # equilibrium from its disk cache (issue 19's 1.5 s to the first step)
+        from scipy.optimize import root
+
         solution = root(residual, x0, method="hybr", options={"xtol": 1e-11, "maxfev": 20000})
         worst = float(np.max(np.abs(residual(solution.x))))
         # Fall-backs, the best result kept: Levenberg-Marquardt from hybr's end point, and

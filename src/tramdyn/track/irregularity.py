@@ -177,6 +177,26 @@ def interpolate_rails(s, s_start, step, spline_table, out, slopes):
         )
 
 
+def clamped_spline_slopes(values: np.ndarray, step: float) -> np.ndarray:
+    """Node slopes of the clamped cubic spline through ``values`` (rows on an even grid of
+    ``step``, every column its own curve): m_{i-1} + 4 m_i + m_{i+1} = 3 (y_{i+1} - y_{i-1}) /
+    step inside, m = 0 at both ends. scipy's ``CubicSpline(bc_type="clamped")`` gives the same
+    (tests/track), but scipy.interpolate costs 0.5 s of import on every start; the tridiagonal
+    solve is scipy.linalg's (imported anyway: numba's BLAS)."""
+    from scipy.linalg import solve_banded
+
+    rows = values.shape[0]
+    slopes = np.zeros_like(values, dtype=float)
+    if rows < 3:
+        return slopes
+    inner = rows - 2
+    bands = np.empty((3, inner))
+    bands[0], bands[1], bands[2] = 1.0, 4.0, 1.0
+    right = 3.0 * (values[2:] - values[:-2]) / step
+    slopes[1:-1] = solve_banded((1, 1), bands, right)
+    return np.ascontiguousarray(slopes)
+
+
 # -- synthesis ----------------------------------------------------------------------------------
 
 
@@ -556,10 +576,7 @@ class Irregularity:
         """d/ds of every column at the grid points [1 or rad/m]: the clamped cubic spline
         through the samples (slope 0 at both ends, where the values are held beyond)."""
         if self._node_slopes is None:
-            from scipy.interpolate import CubicSpline
-
-            spline = CubicSpline(self.s, self.table, axis=0, bc_type="clamped")
-            self._node_slopes = np.ascontiguousarray(spline(self.s, 1))
+            self._node_slopes = clamped_spline_slopes(self.table, self.step)
         return self._node_slopes
 
     @property
