@@ -165,3 +165,22 @@ def test_uic60_head_width_and_curvatures(rail):
     assert curvature_at(0.018) == pytest.approx(1 / 0.080, rel=1e-2)
     assert curvature_at(-0.018) == pytest.approx(1 / 0.080, rel=1e-2)
     assert curvature_at(-0.033) == pytest.approx(1 / 0.013, rel=2e-2)
+
+
+def test_a_pickled_profile_leaves_its_splines_out_and_makes_them_again():
+    """The splines are a cache: a cached contact geometry unpickles without scipy.interpolate
+    (0.5 s of a warm start), and the profile samples the same after the round trip."""
+    import pickle
+
+    from tramdyn.profiles import s1002
+
+    profile = s1002()
+    before = profile.sample(2e-4)
+    assert profile._spline is not None
+    copy = pickle.loads(pickle.dumps(profile))
+    assert copy._spline is None and profile._spline is not None
+    after = copy.sample(2e-4)
+    np.testing.assert_array_equal(after.y, before.y)
+    np.testing.assert_array_equal(after.z, before.z)
+    np.testing.assert_array_equal(copy.y, profile.y)
+    assert copy.name == profile.name and copy.kind == profile.kind
