@@ -205,3 +205,25 @@ def test_combined_modulus():
     for bad_nu in (0.6, -1.0, math.nan):
         with pytest.raises(InputError, match="poisson"):
             combined_modulus(g, bad_nu)
+
+
+def test_the_table_kept_on_disk_is_the_built_one(tmp_path, monkeypatch):
+    """The Hertz table is read from the cache folder when there (a warm start then skips
+    scipy.special), written there when not, and equal to a fresh build either way."""
+    import tramdyn
+    from tramdyn.contact import hertz
+
+    monkeypatch.setattr(tramdyn, "_numba_cache_dir", lambda: tmp_path)
+    built = hertz._build_table()
+    first = hertz._table()  # builds and writes
+    path = tmp_path / f"hertz_table_{hertz.HERTZ_TABLE_SIZE}.npy"
+    assert path.is_file()
+    second = hertz._table()  # reads
+    for a, b, c in zip(built, first, second, strict=True):
+        np.testing.assert_array_equal(a, b)
+        np.testing.assert_array_equal(a, c)
+    for a, b in zip(built, (hertz._LOG_G, hertz._LOG_CFAC, hertz._LOG_LAMBDA), strict=True):
+        np.testing.assert_array_equal(a, b)
+    np.save(path, np.zeros((3, 5)))  # a table of another size: built again
+    for a, b in zip(built, hertz._table(), strict=True):
+        np.testing.assert_array_equal(a, b)

@@ -38,7 +38,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.special import ellipe, ellipkm1
 
 from tramdyn.errors import InputError
 from tramdyn.kernel import kernel
@@ -76,6 +75,8 @@ def curvature_ratio_function(g: np.ndarray | float) -> np.ndarray:
     """
     g = np.asarray(g, dtype=float)
     g2 = g * g
+    from scipy.special import ellipe, ellipkm1  # here: see _table
+
     k_int = ellipkm1(g2)  # K(m) with m = 1 - g^2
     e_int = ellipe(1.0 - g2)
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -110,6 +111,8 @@ def _build_table() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     g = semi_axis_ratio(np.exp(log_q))
     g[-1] = 1.0
     g2 = g * g
+    from scipy.special import ellipe, ellipkm1  # here: see _table
+
     k_int = ellipkm1(g2)
     e_int = ellipe(1.0 - g2)
     cfac = (3.0 * e_int / (4.0 * math.pi * np.sqrt(g))) ** (1.0 / 3.0)
@@ -117,7 +120,31 @@ def _build_table() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return np.log(g), np.log(cfac), np.log(lam)
 
 
-_LOG_G, _LOG_CFAC, _LOG_LAMBDA = _build_table()
+def _table() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_build_table`, kept in the package's cache folder (that of numba's cache, one per
+    source digest): building it imports scipy.special, 0.2 s of every start, which a warm start
+    then skips (issue 19's 1.5 s to the first step)."""
+    from tramdyn import _numba_cache_dir
+    from tramdyn.io import atomic_path
+
+    try:
+        path = _numba_cache_dir() / f"hertz_table_{HERTZ_TABLE_SIZE}.npy"
+        table = np.load(path) if path.is_file() else None
+    except (OSError, ValueError):
+        path, table = None, None
+    if table is not None and table.shape == (3, HERTZ_TABLE_SIZE) and np.all(np.isfinite(table)):
+        return table[0], table[1], table[2]
+    built = _build_table()
+    if path is not None:
+        try:
+            with atomic_path(path) as tmp:
+                np.save(tmp, np.array(built))
+        except OSError:  # a read-only cache: built again next time
+            pass
+    return built
+
+
+_LOG_G, _LOG_CFAC, _LOG_LAMBDA = _table()
 _LOG_Q_MIN = math.log(HERTZ_RATIO_MIN)
 _LOG_Q_STEP = -_LOG_Q_MIN / (HERTZ_TABLE_SIZE - 1)
 

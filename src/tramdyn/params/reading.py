@@ -53,10 +53,23 @@ def read_text(path: Path, spec: str, what: str) -> str:
         raise InputError(what, spec, f"a readable UTF-8 text file ({exc})") from None
 
 
+def safe_load(text: str) -> Any:
+    """``yaml.safe_load`` with libyaml's C parser where PyYAML has it (the parameter files took
+    0.09 s of every start with the Python one, 0.01 s with it); a document it rejects is parsed
+    again by the Python parser, so that the error, and its message, are the same as without."""
+    loader = getattr(yaml, "CSafeLoader", None)
+    if loader is not None:
+        try:
+            return yaml.load(text, Loader=loader)  # noqa: S506 (a safe loader)
+        except yaml.YAMLError:
+            pass
+    return yaml.safe_load(text)
+
+
 def yaml_mapping(text: str, origin: str, what: str) -> dict[str, Any]:
     """The mapping a parameter file holds (``origin`` names the file in errors)."""
     try:
-        data = yaml.safe_load(text)
+        data = safe_load(text)
     except yaml.YAMLError as exc:
         raise InputError(what, origin, f"valid YAML ({_yaml_problem(exc)})") from None
     if not isinstance(data, dict):

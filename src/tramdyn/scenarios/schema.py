@@ -23,6 +23,7 @@ from pydantic import (
 )
 
 from tramdyn.errors import InputError
+from tramdyn.params.reading import safe_load
 
 PRESET_DIR = Path(__file__).resolve().parent / "presets"
 
@@ -341,7 +342,7 @@ def _read(spec: str) -> dict:
         raise InputError("scenario file", str(path), "an existing YAML file")
     try:
         text = path.read_text(encoding="utf-8")
-        data = yaml.safe_load(text)
+        data = safe_load(text)
     except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
         first = " ".join(str(exc).split())[:120]
         raise InputError("scenario file", str(path), f"readable YAML ({first})") from None

@@ -33,6 +33,7 @@ from typing import Any
 import yaml
 
 from tramdyn.errors import InputError
+from tramdyn.params.reading import safe_load
 from tramdyn.sweep.cases import Case, _hash, case_hash  # noqa: F401  (case_hash: the study's API)
 
 STUDY_KEYS = (
@@ -144,7 +145,7 @@ def load_study(spec: str | Path) -> Study:
             "study", text_spec, f"a study YAML file or a preset ({', '.join(study_preset_names())})"
         )
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+        data = safe_load(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
         first = " ".join(str(exc).split())[:120]
         raise InputError("study file", str(path), f"readable YAML ({first})") from None
