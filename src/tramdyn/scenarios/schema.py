@@ -203,7 +203,12 @@ class ToleranceModel(_Model):
     """Absolute tolerances of the error-controlled methods by state group."""
 
     positions: float = Field(3e-6, ge=1e-14, le=1.0, description="body coordinates [m, rad]")
-    velocities: float = Field(1e-4, ge=1e-14, le=1.0, description="body velocities [m/s, rad/s]")
+    # 5e-5 since the spline rails: at 1e-4 (a slip of 1e-4 m/s, 1:1 for the lateral velocity)
+    # IRW tangent seed 3's B1/B2 energies were 1.5-2.2 % off rk4 at 1/24 ms, moved by round-off
+    # of the rails' slopes; at 5e-5 seeds 1-10 are within 0.67 % (seed 3: 0.60 %), edcs
+    # 0.064 % and B1 peaks 2.29 %, at 6 % (tram35) and 11 % (module-a) more right-hand sides
+    # (bench_tolerance_groups.py, labels spline-rails and vel-5e-5; docs/model.md "Integration")
+    velocities: float = Field(5e-5, ge=1e-14, le=1.0, description="body velocities [m/s, rad/s]")
     # The spins' 1e-3 rad/s moves the tread's slip by 3.3e-4 m/s (creepage 3e-5 at 10 m/s).
     # Measured against rk4 at 1/24 ms with the spline rails (issue 19, bench/probe notes in
     # docs/model.md "Integration"): 3e-4 (the velocities' 1e-4 m/s of slip) -> 6e-4 -> 1e-3

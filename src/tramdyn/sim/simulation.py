@@ -131,8 +131,9 @@ class SolverSpec:
     atol_positions: float = 3e-6  #: body coordinates and vehicle position [m, rad]
     #: body velocities and vehicle speed [m/s, rad/s]: 1e-4 m/s is a creepage of 1e-5 at
     #: 10 m/s, 5 % of an IRW's creepages on tangent track; the axles' vertical and roll
-    #: velocities (the Hertz contact modes) set the step with it
-    atol_velocities: float = 1e-4
+    #: velocities (the Hertz contact modes) set the step with it. 5e-5 since the spline rails
+    #: (IRW tangent seed 3: 1.5-2.2 % at 1e-4, 0.60 % at 5e-5; the scenario schema)
+    atol_velocities: float = 5e-5
     #: wheel spins [rad/s] (a creepage of 3e-5 at 10 m/s; measured: the scenario schema)
     atol_spins: float = 1e-3
     atol_drive: float = 3e-4  #: drive states, as a fraction of each one's scale [-]
