@@ -51,10 +51,9 @@ def edit_irregularity(sim, keep: list[str] | None, scale: dict[str, float]) -> N
     sim._args = sim._arguments()
 
 
-def resample_irregularity(sim, step: float, node_stops: bool) -> None:
+def resample_irregularity(sim, step: float) -> None:
     """The same ERRI sample (same lines and phases: the synthesis period does not depend on the
-    step below ``min_period``) on a grid of ``step``; without ``node_stops`` the steps do not
-    land on its grid points (the slopes' steps are then small and many)."""
+    step below ``min_period``) on a grid of ``step``."""
     from tramdyn.track.irregularity import Irregularity
 
     old = sim.irregularity
@@ -65,20 +64,6 @@ def resample_irregularity(sim, step: float, node_stops: bool) -> None:
         sim.irregularity = Irregularity(old.s_start, step, sample.table, source=sample.source,
                                         level=old.level, seed=old.seed, band=old.band)
         sim._args = sim._arguments()
-    if not node_stops:
-        irregularity = sim.irregularity
-        original = sim.discontinuities
-
-        def without_nodes():
-            table = irregularity.table
-            saved = table.copy()
-            table[:] = 0.0  # discontinuities() adds the nodes only for a non-zero table
-            try:
-                return original()
-            finally:
-                table[:] = saved
-
-        sim.discontinuities = without_nodes
 
 
 def smooth_tables(sim, quantities: list[int], passes: int = 1) -> None:
@@ -124,8 +109,6 @@ def main(argv: list[str] | None = None) -> dict:
     p.add_argument("--keep", help="comma list of the irregularity components kept")
     p.add_argument("--scale", action="append", default=[], help="NAME=FACTOR (repeat)")
     p.add_argument("--irregularity-step", type=float, help="[m] resample the ERRI grid")
-    p.add_argument("--no-node-stops", action="store_true",
-                   help="steps do not land on the irregularity's grid points")
     p.add_argument("--save-states", type=Path, help="write the recorded states (npz) here")
     p.add_argument("--roll-steps", type=int, help="tilt nodes of the contact tables")
     p.add_argument("--roll-range", type=float, help="[rad] tilt range of the contact tables")
@@ -157,9 +140,9 @@ def main(argv: list[str] | None = None) -> dict:
         simulation_module.GridSetup = patched_grid
     _, sim, _ = build([*overrides_for(options.vehicle, None, options.duration), *options.set],
                       options.preset)
-    if options.irregularity_step or options.no_node_stops:
-        resample_irregularity(sim, options.irregularity_step or sim.irregularity.step,
-                              not options.no_node_stops)
+    if options.irregularity_step:
+        # (the grid points are no stops since the spline rails: the former --no-node-stops)
+        resample_irregularity(sim, options.irregularity_step)
     if options.smooth:
         smooth_tables(sim, [int(q) for q in options.smooth.split(",")], options.smooth_passes)
     keep = options.keep.split(",") if options.keep else None
@@ -211,7 +194,7 @@ def main(argv: list[str] | None = None) -> dict:
         "irregularity_step": sim.irregularity.step,
         "smooth": options.smooth, "smooth_passes": options.smooth_passes,
         "roll_steps": options.roll_steps, "roll_range": options.roll_range,
-        "node_stops": not options.no_node_stops, "scale": scale, "window_s": [t0, t1],
+        "scale": scale, "window_s": [t0, t1],
         "status": str(data.attrs["status"]),
         "accepted_per_s": len(accepted) / width, "rejected_per_s": len(rejected) / width,
         "stops_per_s": float(np.sum(accepted[:, L_STOP] > 0.0)) / width,

@@ -128,21 +128,27 @@ def _grid_position(s, s_start, step, n_rows):
 
 
 @kernel
-def _hermite(table, row, fraction, step, column, n_columns):
-    """Value and d/ds of the cubic Hermite piece of ``column`` between ``row`` and ``row`` + 1:
-    the node values are ``table[:, column]``, the node slopes ``table[:, n_columns + column]``."""
-    u = fraction
+def hermite_piece(u, p0, m0, p1, m1, step):
+    """Value and d/ds of a cubic Hermite piece at the fraction u of it: node values p0, p1,
+    node slopes times the grid step m0, m1. Scalars in the kernels; numpy arrays through
+    ``hermite_piece.py_func`` (:meth:`Irregularity.values_and_slopes`), the same arithmetic."""
     u2 = u * u
     u3 = u2 * u
-    p0 = table[row, column]
-    p1 = table[row + 1, column]
-    m0 = table[row, n_columns + column] * step
-    m1 = table[row + 1, n_columns + column] * step
     value = ((2.0 * u3 - 3.0 * u2 + 1.0) * p0 + (u3 - 2.0 * u2 + u) * m0
              + (-2.0 * u3 + 3.0 * u2) * p1 + (u3 - u2) * m1)
     slope = ((6.0 * u2 - 6.0 * u) * p0 + (3.0 * u2 - 4.0 * u + 1.0) * m0
              + (-6.0 * u2 + 6.0 * u) * p1 + (3.0 * u2 - 2.0 * u) * m1) / step
     return value, slope
+
+
+@kernel
+def _hermite(table, row, fraction, step, column, n_columns):
+    """:func:`hermite_piece` of ``column`` between ``row`` and ``row`` + 1: the node values are
+    ``table[:, column]``, the node slopes ``table[:, n_columns + column]``."""
+    return hermite_piece(
+        fraction, table[row, column], table[row, n_columns + column] * step,
+        table[row + 1, column], table[row + 1, n_columns + column] * step, step,
+    )
 
 
 @kernel
@@ -159,18 +165,9 @@ def interpolate_column(s, s_start, step, spline_table, column):
 def interpolate_rails(s, s_start, step, spline_table, out, slopes):
     """Every column at s [m] into ``out`` and its d/ds [1 or rad/m] into ``slopes`` (length
     ``out.size`` <= the table's columns): the cubic spline; outside the grid the end values are
-    held (slope 0, which the clamped spline meets at both ends)."""
+    held (the end of the first or last piece, whose slope is the clamped spline's 0)."""
     n_columns = spline_table.shape[1] // 2
-    n_rows = spline_table.shape[0]
-    position = (s - s_start) / step
-    if position <= 0.0 or position >= n_rows - 1:
-        row = 0 if position <= 0.0 else n_rows - 1
-        for column in range(out.shape[0]):
-            out[column] = spline_table[row, column]
-            slopes[column] = 0.0
-        return
-    row = int(position)
-    fraction = position - row
+    row, fraction = _grid_position(s, s_start, step, spline_table.shape[0])
     for column in range(out.shape[0]):
         out[column], slopes[column] = _hermite(
             spline_table, row, fraction, step, column, n_columns
@@ -557,16 +554,10 @@ class Irregularity:
         position = (positions.ravel() - self.s_start) / self.step
         row = np.clip(np.floor(position), 0, self.n_rows - 2).astype(np.intp)
         u = np.clip(position - row, 0.0, 1.0)[:, None]
-        inside = ((position > 0.0) & (position < self.n_rows - 1))[:, None]
-        p0, p1 = self.table[row], self.table[row + 1]
-        m0 = self.node_slopes[row] * self.step
-        m1 = self.node_slopes[row + 1] * self.step
-        u2, u3 = u * u, u * u * u
-        values = ((2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * m0
-                  + (-2 * u3 + 3 * u2) * p1 + (u3 - u2) * m1)
-        slopes = ((6 * u2 - 6 * u) * p0 + (3 * u2 - 4 * u + 1) * m0
-                  + (-6 * u2 + 6 * u) * p1 + (3 * u2 - 2 * u) * m1) / self.step
-        slopes = np.where(inside, slopes, 0.0)
+        values, slopes = hermite_piece.py_func(
+            u, self.table[row], self.node_slopes[row] * self.step,
+            self.table[row + 1], self.node_slopes[row + 1] * self.step, self.step,
+        )
         shape = positions.shape
         return ([values[:, j].reshape(shape) for j in range(len(COLUMNS))],
                 [slopes[:, j].reshape(shape) for j in range(len(COLUMNS))])
